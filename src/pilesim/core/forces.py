@@ -1,0 +1,182 @@
+"""All contact forces of one step: grain-grain pairs from the Verlet list and
+grain-floor contacts from the lattice.  Gravity is included in the net force.
+
+Status codes returned (0 = fine) are listed in :mod:`pilesim.core.integrate`.
+"""
+
+import math
+
+from numba import njit
+
+from .contacts import normal_force, tangential_spring
+from .floor import FLOOR_WINDOW, lattice_range
+
+OK = 0
+OVERLAP = 4  # an overlap beyond max_overlap * diameter: the step is too large or the scene broken
+
+# slots of the ``info`` arrays
+I_CONTACTS = 0
+I_SLIDING = 1
+I_BAD_I = 2
+I_BAD_J = 3
+F_FLOOR_X = 0
+F_FLOOR_Y = 1
+F_BAD_OVERLAP = 2
+
+
+@njit(cache=True, boundscheck=False, error_model="numpy")
+def compute_forces(
+    n, x, y, vx, vy, om, d, m, fx, fy, tq,
+    nbr, spring, gamma, count,
+    use_floor, floor_present, x_left, spacing, floor_radius,
+    window_start, window_spring, scratch,
+    kn, kt, mu, gamma_coef, clip_tensile, friction, gravity, dt, max_overlap,
+    info_i, info_f,
+):
+    """Net force and torque on grains 0..n-1 at the current positions and (half-step) velocities.
+
+    ``dt`` is only the spring increment's step; pass 0.0 to evaluate forces
+    without advancing the tangential springs.  ``friction`` False skips all
+    tangential work (mu = 0 or kt = 0).  Writes contact counts and the force
+    on the floor into ``info_i``/``info_f``.
+    """
+    n_floor = floor_present.shape[0]
+    contacts = 0
+    sliding = 0
+    floor_fx = 0.0
+    floor_fy = 0.0
+    for i in range(n):
+        fx[i] = 0.0
+        fy[i] = -m[i] * gravity
+        tq[i] = 0.0
+
+    for i in range(n):
+        xi = x[i]
+        yi = y[i]
+        di = d[i]
+        ri = 0.5 * di
+        vxi = vx[i]
+        vyi = vy[i]
+        omi = om[i]
+        fxi = 0.0
+        fyi = 0.0
+        tqi = 0.0
+        for s in range(count[i]):
+            j = nbr[i, s]
+            dx = xi - x[j]
+            dy = yi - y[j]
+            dj = d[j]
+            rsum = ri + 0.5 * dj
+            r2 = dx * dx + dy * dy
+            if r2 >= rsum * rsum:
+                spring[i, s] = 0.0  # contact closed: its spring is forgotten
+                continue
+            r = math.sqrt(r2)
+            overlap = rsum - r
+            if overlap > max_overlap * min(di, dj) or r == 0.0:
+                info_i[I_BAD_I] = i
+                info_i[I_BAD_J] = j
+                info_f[F_BAD_OVERLAP] = overlap
+                return OVERLAP
+            inv_r = 1.0 / r
+            nx = dx * inv_r
+            ny = dy * inv_r
+            dvx = vxi - vx[j]
+            dvy = vyi - vy[j]
+            fn = normal_force(overlap, dvx * nx + dvy * ny, kn, gamma[i, s], clip_tensile)
+            px = fn * nx
+            py = fn * ny
+            if friction:
+                rj = 0.5 * dj
+                v_slide = -dvx * ny + dvy * nx - (ri * omi + rj * om[j])
+                f, slid = tangential_spring(spring[i, s], v_slide, kt, dt, mu, fn)
+                spring[i, s] = f
+                sliding += slid
+                px -= f * ny
+                py += f * nx
+                tqi -= ri * f
+                tq[j] -= rj * f
+            contacts += 1
+            fxi += px
+            fyi += py
+            fx[j] -= px
+            fy[j] -= py
+
+        if use_floor:
+            had_window = window_start[i] >= 0
+            kmin, kmax = lattice_range(xi, yi, ri, floor_radius, x_left, spacing, n_floor)
+            if kmax >= kmin or had_window:
+                old_start = window_start[i]
+                for s in range(FLOOR_WINDOW):
+                    scratch[s] = window_spring[i, s]
+                    window_spring[i, s] = 0.0
+                window_start[i] = -1
+                reach = ri + floor_radius
+                # the window spans the present sites actually touched (a grain in
+                # the hole has removed sites within its reach)
+                first = -1
+                last = -2
+                for k in range(kmin, kmax + 1):
+                    if floor_present[k] != 0:
+                        dx = xi - (x_left + k * spacing)
+                        if dx * dx + yi * yi < reach * reach:
+                            if first < 0:
+                                first = k
+                            last = k
+                kmin = first
+                kmax = last
+                if kmax >= kmin:
+                    if kmax - kmin + 1 > FLOOR_WINDOW:
+                        info_i[I_BAD_I] = i
+                        info_i[I_BAD_J] = -1
+                        info_f[F_BAD_OVERLAP] = reach - abs(yi)
+                        return OVERLAP
+                    window_start[i] = kmin
+                    gamma_floor = gamma_coef * math.sqrt(m[i])
+                    for k in range(kmin, kmax + 1):
+                        if floor_present[k] == 0:
+                            continue
+                        dx = xi - (x_left + k * spacing)
+                        r2 = dx * dx + yi * yi
+                        if r2 >= reach * reach:
+                            continue
+                        r = math.sqrt(r2)
+                        overlap = reach - r
+                        if overlap > max_overlap * di:
+                            info_i[I_BAD_I] = i
+                            info_i[I_BAD_J] = -1
+                            info_f[F_BAD_OVERLAP] = overlap
+                            return OVERLAP
+                        inv_r = 1.0 / r
+                        nx = dx * inv_r
+                        ny = yi * inv_r
+                        fn = normal_force(overlap, vxi * nx + vyi * ny, kn, gamma_floor, clip_tensile)
+                        px = fn * nx
+                        py = fn * ny
+                        if friction:
+                            slot = k - old_start
+                            s_old = 0.0
+                            if old_start >= 0 and slot >= 0 and slot < FLOOR_WINDOW:
+                                s_old = scratch[slot]
+                            v_slide = -vxi * ny + vyi * nx - ri * omi
+                            f, slid = tangential_spring(s_old, v_slide, kt, dt, mu, fn)
+                            window_spring[i, k - kmin] = f
+                            sliding += slid
+                            px -= f * ny
+                            py += f * nx
+                            tqi -= ri * f
+                        contacts += 1
+                        fxi += px
+                        fyi += py
+                        floor_fx -= px
+                        floor_fy -= py
+
+        fx[i] += fxi
+        fy[i] += fyi
+        tq[i] += tqi
+
+    info_i[I_CONTACTS] = contacts
+    info_i[I_SLIDING] = sliding
+    info_f[F_FLOOR_X] = floor_fx
+    info_f[F_FLOOR_Y] = floor_fy
+    return OK

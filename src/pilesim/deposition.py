@@ -1,0 +1,218 @@
+"""Preparing a pile (MODEL.md, "Preparing a pile"): layered rain, its stop rule,
+relaxation to static equilibrium.
+
+Grains in free fall touch nothing and their motion is exact, so a released
+grain is only inserted into the simulation when it comes within reach of the
+heap, at its exact free-fall position and velocity (``simulate_free_fall``
+switches this off, for the test that it changes nothing).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .equilibrium import EquilibriumCriteria, equilibrium_figures, relax
+from .params import Floor, Params
+from .pile import Pile
+from .simulation import Simulation
+
+
+@dataclass(frozen=True)
+class DepositionProtocol:
+    """The rain and its stop rule.
+
+    ``grains_per_layer`` None: round(L / 2) (half the floor covered);
+    ``layer_interval`` None: 1/f = sqrt(2 d_max / g), one d_max of fall from rest;
+    ``release_height`` None: L.  Raining stops when the mean heap count of the
+    last ``stationary_window`` layers differs from that of the window before
+    by at most ``stationary_tolerance`` (relative), after at least
+    ``min_layers``; ``max_layers`` caps the rain (None: 4 L layers).
+    ``insert_margin``: a falling grain is inserted when its bottom is within
+    this distance (plus its fall during one ``insert_interval``) of the heap top.
+    """
+
+    grains_per_layer: int | None = None
+    layer_interval: float | None = None
+    release_height: float | None = None
+    stationary_window: int = 10
+    stationary_tolerance: float = 0.02
+    min_layers: int = 20
+    max_layers: int | None = None
+    insert_margin: float = 2.0
+    insert_interval: float = 0.05
+    simulate_free_fall: bool = False
+    equilibrium: EquilibriumCriteria = field(default_factory=EquilibriumCriteria)
+
+    def __post_init__(self) -> None:
+        if self.stationary_window < 1 or self.min_layers < 1:
+            raise ValueError("DepositionProtocol.stationary_window and min_layers must be >= 1")
+        if not (self.stationary_tolerance >= 0 and math.isfinite(self.stationary_tolerance)):
+            raise ValueError("DepositionProtocol.stationary_tolerance must be a finite number >= 0")
+        for name in ("layer_interval", "release_height"):
+            v = getattr(self, name)
+            if v is not None and not (math.isfinite(v) and v > 0):
+                raise ValueError(f"DepositionProtocol.{name} must be > 0")
+        if self.grains_per_layer is not None and self.grains_per_layer < 1:
+            raise ValueError("DepositionProtocol.grains_per_layer must be >= 1")
+        if not (self.insert_margin >= 0 and self.insert_interval > 0):
+            raise ValueError("DepositionProtocol.insert_margin must be >= 0 and insert_interval > 0")
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, values: dict) -> "DepositionProtocol":
+        values = dict(values)
+        if isinstance(values.get("equilibrium"), dict):
+            values["equilibrium"] = EquilibriumCriteria(**values["equilibrium"])
+        return cls(**values)
+
+
+def pile_rng(seed: int, length: float, pile_id: int) -> np.random.Generator:
+    """The random stream of pile ``pile_id`` at length L: a function of (seed, L, id) only."""
+    return np.random.default_rng(np.random.SeedSequence([int(seed), int(round(length * 1000)), int(pile_id)]))
+
+
+def draw_layer(rng: np.random.Generator, length: float, count: int, d_min: float, d_max: float) -> tuple[np.ndarray, np.ndarray]:
+    """``count`` diameters uniform in [d_min, d_max] at random non-overlapping x in [-L/2, L/2]."""
+    xs: list[float] = []
+    ds: list[float] = []
+    tries = 0
+    while len(xs) < count and tries < 1000 * count:
+        tries += 1
+        d = rng.uniform(d_min, d_max)
+        x = rng.uniform(-0.5 * length, 0.5 * length)
+        if all(abs(x - xo) >= 0.5 * (d + do) for xo, do in zip(xs, ds)):
+            xs.append(x)
+            ds.append(d)
+    return np.asarray(xs), np.asarray(ds)
+
+
+def _airborne(sim: Simulation) -> np.ndarray:
+    """Grains still in exact free fall: nothing ever pushed them sideways or spun them."""
+    n = sim.n
+    return (sim._vx[:n] == 0.0) & (sim._om[:n] == 0.0) & (sim._vy[:n] < 0.0)
+
+
+def heap_count(sim: Simulation) -> int:
+    return int(np.count_nonzero(~_airborne(sim)))
+
+
+def deposit(length: float, seed: int, params: Params | None = None, protocol: DepositionProtocol | None = None,
+            *, pile_id: int = 0, progress=None) -> Pile:
+    """Rain a pile on a floor of length L and relax it to static equilibrium."""
+    if isinstance(length, bool) or not isinstance(length, (int, float)) or not math.isfinite(length) or length <= 0:
+        raise ValueError(f"L must be a finite number > 0, got {length!r}")
+    params = params or Params()
+    protocol = protocol or DepositionProtocol()
+    wall0 = time.perf_counter()
+    rng = pile_rng(seed, length, pile_id)
+    g = params.gravity
+    per_layer = protocol.grains_per_layer or max(1, int(round(length / 2.0)))
+    interval = protocol.layer_interval or math.sqrt(2.0 * params.diameter_max / g)
+    height = protocol.release_height or float(length)
+    max_layers = protocol.max_layers or int(math.ceil(4 * length))
+    floor = Floor(length)
+    sim = Simulation(np.zeros((0, 2)), np.zeros(0), params=params, floor=floor,
+                     name=f"deposit L={length:g} seed={seed} pile={pile_id}", capacity=4 * per_layer)
+
+    pending = _Pending()
+    counts: list[int] = []
+    layers = 0
+    raining = True
+    stop_reason = "max_layers"
+    while raining or pending.size:
+        if raining and layers * interval <= sim.time + 1e-12:
+            if layers > 0:
+                counts.append(heap_count(sim))
+                if layers >= protocol.min_layers and _stationary(counts, protocol):
+                    raining, stop_reason = False, "stationary"
+                    continue
+            if layers >= max_layers:
+                raining = False
+                continue
+            x, d = draw_layer(rng, length, per_layer, params.diameter_min, params.diameter_max)
+            pending.add(np.full(x.size, layers * interval), x, d)
+            layers += 1
+            if progress and layers % 10 == 0:
+                progress(layers, sim)
+            continue
+        _insert_due(sim, pending, height, g, protocol)
+        sim.run(protocol.insert_interval)
+    rain_steps, rain_time = sim.steps_done, sim.time
+    reached, figures = relax(sim, protocol.equilibrium)
+    if not reached:
+        warnings.warn(f"deposit L={length:g} seed={seed} pile={pile_id}: no static equilibrium within "
+                      f"{protocol.equilibrium.max_time:g} time units; recorded with equilibrium=false", RuntimeWarning)
+    meta = {
+        "L": float(length), "seed": int(seed), "pile_id": int(pile_id),
+        "params": params.to_dict(), "protocol": protocol.to_dict(),
+        "layers": layers, "grains_per_layer": per_layer, "rain_stop": stop_reason,
+        "heap_counts": counts, "rain_steps": int(rain_steps), "rain_time": float(rain_time),
+        "steps": int(sim.steps_done), "time": float(sim.time), "dt": float(sim.dt),
+        "wall_s": time.perf_counter() - wall0, "equilibrium": bool(reached), "equilibrium_figures": figures,
+        "left_over_sides": sim.left_over_sides, "n": sim.n,
+    }
+    return Pile.from_simulation(sim, meta)
+
+
+def _stationary(counts: list[int], protocol: DepositionProtocol) -> bool:
+    w = protocol.stationary_window
+    if len(counts) < 2 * w:
+        return False
+    last = float(np.mean(counts[-w:]))
+    before = float(np.mean(counts[-2 * w:-w]))
+    return abs(last - before) <= protocol.stationary_tolerance * max(last, 1.0)
+
+
+class _Pending:
+    """Released grains not yet inserted: release time, x, diameter."""
+
+    def __init__(self) -> None:
+        self.t = np.zeros(0)
+        self.x = np.zeros(0)
+        self.d = np.zeros(0)
+
+    @property
+    def size(self) -> int:
+        return self.t.size
+
+    def add(self, t, x, d) -> None:
+        self.t, self.x, self.d = np.concatenate([self.t, t]), np.concatenate([self.x, x]), np.concatenate([self.d, d])
+
+    def take(self, mask):
+        out = self.t[mask], self.x[mask], self.d[mask]
+        self.t, self.x, self.d = self.t[~mask], self.x[~mask], self.d[~mask]
+        return out
+
+
+def _free_fall(t_release, height, g, now):
+    tau = now - t_release
+    return height - 0.5 * g * tau * tau, -g * tau
+
+
+def _insert_due(sim: Simulation, pending: _Pending, height: float, g: float, protocol: DepositionProtocol) -> None:
+    """Insert the released grains that will come within reach of the heap during the next slice."""
+    if pending.size == 0:
+        return
+    released = pending.t <= sim.time + 1e-12
+    y, vy = _free_fall(pending.t, height, g, sim.time)
+    if protocol.simulate_free_fall:
+        due = released
+    else:
+        n = sim.n
+        landed = ~_airborne(sim)
+        top = float(np.max(sim._y[:n][landed] + 0.5 * sim._d[:n][landed])) if np.any(landed) else 0.05
+        slice_ = protocol.insert_interval
+        reach = top + protocol.insert_margin + np.abs(vy) * slice_ + 0.5 * g * slice_ * slice_
+        due = released & (y - 0.5 * pending.d <= reach)
+    if np.any(due):
+        y, vy = y[due], vy[due]
+        _, x, d = pending.take(due)
+        sim.add_grains(np.column_stack((x, y)), d, np.column_stack((np.zeros(y.size), vy)))

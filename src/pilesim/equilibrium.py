@@ -1,0 +1,87 @@
+"""Static equilibrium (MODEL.md): all four criteria at once.
+
+1. mechanical stability: every grain's net force (gravity included) below
+   ``force_tolerance`` (in m_max g);
+2. no sliding: no contact truncated at its Coulomb limit in the last step;
+3. vertical force balance: the floor carries the whole weight to within
+   ``weight_tolerance`` (relative);
+4. rest: kinetic energy per grain below ``kinetic_tolerance`` (m_max g d).
+
+The state must pass at ``confirmations`` consecutive checks, ``check_interval``
+apart: the tangential springs have no dashpot, so the decay is not monotonic
+and a single instant can pass transiently.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class EquilibriumCriteria:
+    """Thresholds of static equilibrium and how often / how long to look for it.
+
+    The defaults are those of a recorded (bank) pile: strict enough that the
+    pile restored from its file stays at rest to 1e-6 d over 10 time units
+    (tested).  Discharges use looser ones (:class:`pilesim.discharge.DischargeProtocol`)."""
+
+    force_tolerance: float = 1e-5
+    kinetic_tolerance: float = 1e-14
+    weight_tolerance: float = 1e-5
+    max_sliding: int = 0
+    check_interval: float = 1.0
+    confirmations: int = 2
+    max_time: float = 3000.0
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+                raise ValueError(f"EquilibriumCriteria.{f.name} must be a finite number >= 0, got {value!r}")
+        if self.check_interval <= 0 or self.max_time <= 0 or self.confirmations < 1:
+            raise ValueError("EquilibriumCriteria.check_interval, max_time and confirmations must be > 0")
+
+
+def equilibrium_figures(sim) -> dict[str, float]:
+    """The four figures of merit of the current state of a Simulation."""
+    n = sim.n
+    if n == 0:
+        return {"max_force": 0.0, "kinetic_per_grain": 0.0, "weight_mismatch": 0.0, "sliding": 0}
+    f = sim.forces
+    weight = float(np.sum(sim.masses)) * sim.params.gravity
+    carried = -sim.floor_force()[1]
+    mismatch = abs(carried - weight) / weight if weight > 0 else 0.0
+    return {
+        "max_force": float(np.sqrt(np.max(np.sum(f * f, axis=1)))),
+        "kinetic_per_grain": sim.kinetic_energy() / n,
+        "weight_mismatch": float(mismatch),
+        "sliding": int(sim.sliding_count),
+    }
+
+
+def is_static(figures: dict[str, float], criteria: EquilibriumCriteria) -> bool:
+    return (
+        figures["max_force"] <= criteria.force_tolerance
+        and figures["kinetic_per_grain"] <= criteria.kinetic_tolerance
+        and figures["weight_mismatch"] <= criteria.weight_tolerance
+        and figures["sliding"] <= criteria.max_sliding
+    )
+
+
+def relax(sim, criteria: EquilibriumCriteria) -> tuple[bool, dict[str, float]]:
+    """Run until static equilibrium or ``criteria.max_time``; returns (reached, figures)."""
+    passed = 0
+
+    def settled(s) -> bool:
+        nonlocal passed
+        passed = passed + 1 if is_static(equilibrium_figures(s), criteria) else 0
+        return passed >= criteria.confirmations
+
+    if sim.n == 0:
+        return True, equilibrium_figures(sim)
+    reached = sim.run_until(settled, criteria.check_interval, criteria.max_time)
+    return reached, equilibrium_figures(sim)

@@ -1,0 +1,11 @@
+"""Exceptions of the public API."""
+
+
+class StabilityError(RuntimeError):
+    """The integration is (or would be) unstable: a refused time step, a
+    non-finite state, or an overlap beyond the configured limit.  The message
+    names the scene, the time, the grain and the parameters."""
+
+
+class PileFileError(ValueError):
+    """A pile or bank file that is damaged or was not written by pilesim."""

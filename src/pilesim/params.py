@@ -1,0 +1,161 @@
+"""Physical and numerical parameters (MODEL.md), their validation and the time step."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+FLOOR_GRAIN_DIAMETER = 0.1  # d/10, the substrate of MODEL.md
+
+
+@dataclass(frozen=True)
+class Params:
+    """Contact law and numerics, in the units of MODEL.md (d = 1, g = 1, m_max = 1).
+
+    Physics (paper defaults): ``kn`` normal stiffness, ``kt`` tangential
+    stiffness, ``mu`` Coulomb friction, ``damping_ratio`` (gamma =
+    ratio * 2 sqrt(m_eff kn) per pair), ``clip_tensile`` (F_n = max(F_n, 0)),
+    ``gravity``, and the grain population ``diameter_min``..``diameter_max``
+    (masses m = d^2 / diameter_max^2, the largest grain has mass 1).
+
+    Numerics: ``dt`` (None: ``dt_safety`` times the stability bound of the
+    stiffest mode), ``skin`` of the Verlet list (in d), ``max_overlap`` (an
+    overlap beyond this fraction of the smaller diameter stops the run with
+    StabilityError; grains raining from y = L = 125 reach about 0.17 on
+    impact, hence 0.25), ``removal_depth`` (a grain whose centre falls below
+    y = -removal_depth has left the system).
+    """
+
+    kn: float = 1000.0
+    kt: float = 750.0
+    mu: float = 0.9
+    damping_ratio: float = 1.0
+    clip_tensile: bool = False
+    gravity: float = 1.0
+    diameter_min: float = 0.95
+    diameter_max: float = 1.05
+    dt: float | None = None
+    dt_safety: float = 0.08
+    skin: float = 0.3
+    max_overlap: float = 0.25
+    removal_depth: float = 1.05
+
+    def __post_init__(self) -> None:
+        nonneg = ("kt", "mu", "damping_ratio", "gravity")
+        positive = ("kn", "diameter_min", "diameter_max", "skin", "max_overlap", "removal_depth")
+        for name in nonneg + positive:
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"Params.{name} must be a finite number, got {value!r}")
+            if name in positive and value <= 0:
+                raise ValueError(f"Params.{name} must be > 0, got {value!r}")
+            if value < 0:
+                raise ValueError(f"Params.{name} must be >= 0, got {value!r}")
+        if not isinstance(self.clip_tensile, bool):
+            raise ValueError(f"Params.clip_tensile must be true or false, got {self.clip_tensile!r}")
+        if self.diameter_min > self.diameter_max:
+            raise ValueError("Params.diameter_min must not exceed Params.diameter_max")
+        if not (0 < self.dt_safety <= 1) or not math.isfinite(self.dt_safety):
+            raise ValueError(f"Params.dt_safety must be in (0, 1], got {self.dt_safety!r}")
+        if self.max_overlap >= 0.3:
+            # the floor-spring window (core.floor.FLOOR_WINDOW) is sized for overlaps below 0.3 d
+            raise ValueError(f"Params.max_overlap must be < 0.3, got {self.max_overlap!r}")
+        if self.dt is not None and (not isinstance(self.dt, (int, float)) or not math.isfinite(self.dt) or self.dt <= 0):
+            raise ValueError(f"Params.dt must be None or a finite number > 0, got {self.dt!r}")
+
+    @property
+    def friction(self) -> bool:
+        """Whether any tangential work is needed (mu > 0 and kt > 0)."""
+        return self.mu > 0.0 and self.kt > 0.0
+
+    def mass(self, diameter: float) -> float:
+        return (diameter / self.diameter_max) ** 2
+
+    def stability_bound(self, lightest_mass: float | None = None) -> float:
+        """Largest stable velocity-Verlet step of the stiffest two-body mode.
+
+        For the lightest grain (mass m), a mode of frequency omega and damping
+        ratio z is stable for dt < (2/omega)(sqrt(1 + z^2) - z).  Modes: the
+        normal pair mode (m_eff = m/2, z = damping_ratio); a grain resting in a
+        groove of the floor lattice (two floor contacts, omega^2 = 2 kn/m, and
+        since floor dashpots use m_eff = m its ratio is sqrt(2) damping_ratio);
+        a single floor contact (m_eff = m); the tangential-rotational pair mode,
+        omega^2 = kt (2/m + 2 d^2/(4I)) = 6 kt/m since I = m d^2/8 (the groove's
+        two tangential springs give the same).  Assemblies where a grain has
+        many contacts are stiffer still: ``dt_safety`` covers them.
+        """
+        m = self.mass(self.diameter_min) if lightest_mass is None else lightest_mass
+        z = self.damping_ratio
+        modes = [
+            (math.sqrt(self.kn / (0.5 * m)), z),
+            (math.sqrt(2.0 * self.kn / m), math.sqrt(2.0) * z),
+            (math.sqrt(self.kn / m), z),
+        ]
+        if self.kt > 0.0:
+            modes.append((math.sqrt(6.0 * self.kt / m), 0.0))
+        return min(2.0 / omega * (math.sqrt(1.0 + zeta * zeta) - zeta) for omega, zeta in modes)
+
+    def time_step(self, lightest_mass: float | None = None) -> float:
+        return self.dt_safety * self.stability_bound(lightest_mass) if self.dt is None else float(self.dt)
+
+    def replace(self, **changes: Any) -> "Params":
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> "Params":
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = set(values) - known
+        if unknown:
+            raise ValueError(f"unknown Params field(s): {sorted(unknown)}")
+        return cls(**values)
+
+
+@dataclass(frozen=True)
+class Floor:
+    """The substrate: touching fixed disks of diameter d/10 centred on y = 0,
+    spanning x in [-length/2, length/2], with the grains whose centres lie
+    within hole_width/2 of x = 0 removed (the outlet)."""
+
+    length: float
+    hole_width: float = 0.0
+    grain_diameter: float = field(default=FLOOR_GRAIN_DIAMETER)
+
+    def __post_init__(self) -> None:
+        for name in ("length", "hole_width", "grain_diameter"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"Floor.{name} must be a finite number, got {value!r}")
+        if self.length <= 0:
+            raise ValueError(f"Floor.length must be > 0, got {self.length!r}")
+        if self.hole_width < 0:
+            raise ValueError(f"Floor.hole_width must be >= 0, got {self.hole_width!r}")
+        if self.grain_diameter <= 0:
+            raise ValueError(f"Floor.grain_diameter must be > 0, got {self.grain_diameter!r}")
+
+    @property
+    def n_sites(self) -> int:
+        return int(math.floor(self.length / self.grain_diameter + 1e-9)) + 1
+
+    @property
+    def x_left(self) -> float:
+        return -0.5 * self.length
+
+    def site_x(self):
+        import numpy as np
+
+        return self.x_left + self.grain_diameter * np.arange(self.n_sites)
+
+    def present(self):
+        """uint8 mask of the lattice sites that still hold a floor grain."""
+        import numpy as np
+
+        # a tolerance so that a site exactly on the hole's edge stays, whatever the rounding
+        return (np.abs(self.site_x()) >= 0.5 * self.hole_width - 1e-9).astype(np.uint8)
+
+    def with_hole(self, hole_width: float) -> "Floor":
+        return dataclasses.replace(self, hole_width=hole_width)

@@ -1,0 +1,63 @@
+"""The d/10 floor lattice: resting, force balance, sliding into rolling."""
+
+import numpy as np
+import pytest
+from conftest import MASS_D1
+
+from pilesim import Floor, Params, Simulation
+from pilesim.equilibrium import EquilibriumCriteria, relax
+
+
+def test_grain_resting_in_a_groove_carries_its_weight_to_the_floor():
+    sim = Simulation([[0.02, 0.6]], [1.0], floor=Floor(10.0))
+    # the rocking mode in the groove is damped only through the normal dashpots
+    # (the tangential springs have none), so wait for rest before judging
+    reached, _ = relax(sim, EquilibriumCriteria(force_tolerance=1e-9, kinetic_tolerance=1e-18, weight_tolerance=1e-9))
+    assert reached
+    fx, fy = sim.floor_force()
+    assert fy == pytest.approx(-MASS_D1, rel=1e-8)
+    assert abs(fx) < 1e-8 * MASS_D1
+    # it sits in the groove between two floor grains (centres 0.1 apart), just
+    # below sqrt(0.55^2 - 0.05^2) by the static compression of the springs
+    x, y = sim.positions[0]
+    assert abs(((x + 5.0) / 0.1) % 1.0 - 0.5) < 1e-3
+    assert 0.54 < y < np.sqrt(0.55**2 - 0.05**2)
+    assert len(sim.contacts()["floor_i"]) == 2
+
+
+def test_sliding_disk_ends_up_rolling_at_two_thirds():
+    # angular momentum about the contact point, m R (R omega / 2 - v), is conserved
+    # while the disk slides, so v - omega d/4 stays v0 and rolling (v = -omega d/2)
+    # starts at v = 2/3 v0.  The floor is a row of d/10 disks: its bumps tilt the
+    # normal force by a few degrees, which spoils both by up to ~1 % at v0 = 0.2.
+    v0 = 0.2
+    sim = Simulation([[0.0, 0.5477]], [1.0], params=Params(dt=2.5e-4), floor=Floor(20.0))
+    sim.run(5.0)
+    sim._vx[0], sim._om[0] = v0, 0.0
+    invariant = []
+    while True:
+        sim.step(5)
+        v, w = sim.velocities[0, 0], sim.spins[0]
+        invariant.append(v - 0.25 * w)
+        if v + 0.5 * w <= 1e-3 * v0:
+            break
+    assert np.allclose(invariant, v0, rtol=1e-2)
+    assert v / v0 == pytest.approx(2 / 3, rel=2e-2)
+    # and it keeps rolling without slipping
+    sim.run(2.0)
+    v, w = sim.velocities[0, 0], sim.spins[0]
+    assert abs(v + 0.5 * w) < 2e-2 * v0 and v > 0.5 * v0
+
+
+def test_grain_over_the_hole_falls_through_and_the_rest_stays():
+    floor = Floor(8.0, hole_width=1.2)
+    sim = Simulation([[0.0, 0.8], [2.0, 0.6]], [1.0, 1.0], floor=floor)
+    sim.run(6.0)
+    assert sim.left_through_hole == 1 and sim.n == 1
+
+
+def test_no_floor_means_no_floor_work():
+    sim = Simulation([[0.0, 0.2]], [1.0], floor=None)
+    sim.run(1.0)
+    assert sim.floor_force() == (0.0, 0.0) and sim.contact_count == 0
+    assert sim.positions[0, 1] < 0  # nothing to stop it, and nothing removes it

@@ -1,0 +1,112 @@
+"""Velocity Verlet, removal of grains and the stability guard."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pilesim import Floor, Params, Simulation, StabilityError
+
+
+def test_free_fall_is_the_exact_parabola():
+    # constant acceleration: velocity Verlet integrates it exactly (to round-off)
+    sim = Simulation([[0.3, 50.0]], [1.0], velocities=[[0.5, 2.0]], spins=[0.7], params=Params(dt=1e-3))
+    sim.step(3000)
+    t = sim.time
+    assert sim.positions[0, 0] == pytest.approx(0.3 + 0.5 * t, abs=1e-12)
+    assert sim.positions[0, 1] == pytest.approx(50.0 + 2.0 * t - 0.5 * t * t, abs=1e-10)
+    assert sim.velocities[0, 1] == pytest.approx(2.0 - t, abs=1e-12)
+    assert sim.spins[0] == 0.7  # no torque in free flight
+
+
+def _gas():
+    rng = np.random.default_rng(3)
+    pos = np.array([[i * 1.15, j * 1.15] for i in range(6) for j in range(6)], float) + rng.uniform(-0.05, 0.05, (36, 2))
+    d = rng.uniform(0.95, 1.05, 36)
+    v = rng.normal(0, 1, (36, 2))
+    v -= v.mean(0)
+    v += -(pos - pos.mean(0)) * 0.3  # converge, so that many collisions happen
+    return pos, d, v
+
+
+def _energy(sim, kn):
+    x, d = sim.positions, sim.diameters
+    r = np.sqrt(((x[:, None, :] - x[None, :, :]) ** 2).sum(-1))
+    overlap = np.clip(0.5 * (d[:, None] + d[None, :]) - r, 0, None)
+    np.fill_diagonal(overlap, 0.0)
+    return sim.kinetic_energy() + 0.25 * kn * (overlap**2).sum()  # each pair counted twice
+
+
+def test_elastic_frictionless_gas_conserves_energy_to_second_order():
+    pos, d, v = _gas()
+    t_c = math.pi * math.sqrt(0.5 * (0.95 / 1.05) ** 2 / 1000.0)
+    fractions = np.array([1 / 10, 1 / 20, 1 / 40, 1 / 80])
+    errors = []
+    for frac in fractions:
+        p = Params(damping_ratio=0.0, mu=0.0, kt=0.0, gravity=0.0, dt=t_c * frac)
+        sim = Simulation(pos, d, v, params=p)
+        e0 = _energy(sim, p.kn)
+        worst = 0.0
+        for _ in range(int(3.0 / p.dt)):
+            sim.step(1)
+            worst = max(worst, abs(_energy(sim, p.kn) - e0) / e0)
+        errors.append(worst)
+    slope = np.polyfit(np.log(fractions), np.log(errors), 1)[0]
+    # the energy envelope of a symplectic second-order scheme scales as dt^2
+    # (measured 2.18; the band allows for the kink of the force at first touch)
+    assert 1.7 < slope < 2.6, (errors, slope)
+    assert errors[-1] < 1e-4
+
+
+def test_grains_that_fall_below_the_floor_are_counted_by_where_they_left():
+    floor = Floor(10.0, hole_width=3.0)
+    # one over the hole, two beyond each edge, one resting on the floor
+    sim = Simulation([[0.0, 2.0], [-6.0, 2.0], [6.5, 1.0], [3.0, 0.6]], [1.0, 1.0, 1.0, 1.0], floor=floor)
+    sim.run(5.0)
+    assert sim.left_through_hole == 1
+    assert sim.left_over_sides == 2
+    assert sim.n == 1 and sim.ids.tolist() == [3]
+
+
+def test_initial_overlap_beyond_the_limit_is_a_stability_error():
+    with pytest.raises(StabilityError, match="overlaps"):
+        Simulation([[0.0, 0.0], [0.5, 0.0]], [1.0, 1.0], params=Params(gravity=0.0), name="squeezed pair")
+
+
+def test_blow_up_stops_with_an_error_naming_scene_and_parameters():
+    # a legal but huge velocity makes the state non-finite: the run stops, nothing is returned
+    sim = Simulation([[0.0, 0.0]], [1.0], velocities=[[1e300, 0.0]], params=Params(gravity=0.0), name="runaway")
+    with pytest.raises(StabilityError) as err:
+        sim.run(1.0)
+    msg = str(err.value)
+    assert "'runaway'" in msg and "kn=1000" in msg and "dt=" in msg and "grain 0" in msg
+
+
+@pytest.mark.parametrize("zeta", [0.0, 0.5, 1.0])
+def test_just_below_the_two_body_bound_is_stable(zeta):
+    # the derived bound is that of the two-body modes (MODEL.md); at 0.97 of it a
+    # pressed pair of the lightest grains and a light grain in a floor groove
+    # (two floor contacts: the same stiffness as the pair mode) stay bounded.
+    # Many-contact assemblies are stiffer, which dt_safety covers.
+    p = Params(damping_ratio=zeta)
+    p = p.replace(dt=0.97 * p.stability_bound())
+    pair = Simulation([[-0.45, 0.0], [0.45, 0.0]], [0.95, 0.95], velocities=[[0.3, 0.1], [-0.3, 0.0]],
+                      spins=[1.0, 0.0], params=p.replace(gravity=0.0))
+    e0 = pair.kinetic_energy() + 0.5 * p.kn * 0.05**2  # kinetic + the initial overlap's spring
+    pair.run(20.0)
+    # bounded (Verlet's shadow energy differs from the true one near the bound)
+    assert np.all(np.isfinite(pair.velocities)) and pair.kinetic_energy() < 2 * e0
+    groove = Simulation([[0.05, 0.6]], [0.95], params=p, floor=Floor(5.0))
+    groove.run(20.0)
+    # dropped from 0.6: it rests (damped) or keeps bouncing below ~its release height (undamped)
+    assert np.all(np.isfinite(groove.positions)) and 0.4 < groove.positions[0, 1] < 1.0
+
+
+def test_step_and_run_agree_and_are_deterministic():
+    a = Simulation([[0.0, 3.0], [0.4, 5.0]], [1.0, 0.96], floor=Floor(6.0))
+    b = Simulation([[0.0, 3.0], [0.4, 5.0]], [1.0, 0.96], floor=Floor(6.0))
+    a.run(4.0)
+    for _ in range(4):
+        b.run(1.0)
+    assert a.steps_done == b.steps_done
+    assert np.array_equal(a.positions, b.positions) and np.array_equal(a.spins, b.spins)
