@@ -29,7 +29,10 @@ class DepositionProtocol:
 
     ``grains_per_layer`` None: round(L / 2) (half the floor covered);
     ``layer_interval`` None: 1/f = sqrt(2 d_max / g), one d_max of fall from rest;
-    ``release_height`` None: L.  Raining stops when the mean heap count of the
+    ``release_height`` None: L (MODEL.md).  A layer is never released less
+    than one d_max above the top of every grain present (only a floor a few
+    grains long ever meets that rule: at the paper's L everything is below L
+    when a layer is released).  Raining stops when the mean heap count of the
     last ``stationary_window`` layers differs from that of the window before
     by at most ``stationary_tolerance`` (relative), after at least
     ``min_layers``; ``max_layers`` caps the rain (None: 4 L layers).
@@ -138,12 +141,13 @@ def deposit(length: float, seed: int, params: Params | None = None, protocol: De
                 raining = False
                 continue
             x, d = draw_layer(rng, length, per_layer, params.diameter_min, params.diameter_max)
-            pending.add(np.full(x.size, layers * interval), x, d)
+            release = max(height, _top_of_everything(sim, pending, g) + params.diameter_max)
+            pending.add(np.full(x.size, layers * interval), x, d, np.full(x.size, release))
             layers += 1
             if progress and layers % 10 == 0:
                 progress(layers, sim)
             continue
-        _insert_due(sim, pending, height, g, protocol)
+        _insert_due(sim, pending, g, protocol)
         sim.run(protocol.insert_interval)
     rain_steps, rain_time = sim.steps_done, sim.time
     reached, figures = relax(sim, protocol.equilibrium)
@@ -172,47 +176,60 @@ def _stationary(counts: list[int], protocol: DepositionProtocol) -> bool:
 
 
 class _Pending:
-    """Released grains not yet inserted: release time, x, diameter."""
+    """Released grains not yet inserted: release time, x, diameter, release height."""
 
     def __init__(self) -> None:
         self.t = np.zeros(0)
         self.x = np.zeros(0)
         self.d = np.zeros(0)
+        self.h = np.zeros(0)
 
     @property
     def size(self) -> int:
         return self.t.size
 
-    def add(self, t, x, d) -> None:
-        self.t, self.x, self.d = np.concatenate([self.t, t]), np.concatenate([self.x, x]), np.concatenate([self.d, d])
+    def add(self, t, x, d, h) -> None:
+        self.t, self.x = np.concatenate([self.t, t]), np.concatenate([self.x, x])
+        self.d, self.h = np.concatenate([self.d, d]), np.concatenate([self.h, h])
 
     def take(self, mask):
-        out = self.t[mask], self.x[mask], self.d[mask]
-        self.t, self.x, self.d = self.t[~mask], self.x[~mask], self.d[~mask]
+        out = self.x[mask], self.d[mask]
+        keep = ~mask
+        self.t, self.x, self.d, self.h = self.t[keep], self.x[keep], self.d[keep], self.h[keep]
         return out
 
 
-def _free_fall(t_release, height, g, now):
-    tau = now - t_release
-    return height - 0.5 * g * tau * tau, -g * tau
+def _heap_top(sim: Simulation) -> float:
+    """Top of the highest grain that is not in free fall (the floor's top if none)."""
+    n = sim.n
+    landed = ~_airborne(sim)
+    return float(np.max(sim._y[:n][landed] + 0.5 * sim._d[:n][landed])) if np.any(landed) else 0.05
 
 
-def _insert_due(sim: Simulation, pending: _Pending, height: float, g: float, protocol: DepositionProtocol) -> None:
+def _top_of_everything(sim: Simulation, pending: _Pending, g: float) -> float:
+    """Highest grain top, simulated or still pending in free fall."""
+    n = sim.n
+    top = float(np.max(sim._y[:n] + 0.5 * sim._d[:n])) if n else 0.05
+    if pending.size:
+        tau = sim.time - pending.t
+        top = max(top, float(np.max(pending.h - 0.5 * g * tau * tau + 0.5 * pending.d)))
+    return top
+
+
+def _insert_due(sim: Simulation, pending: _Pending, g: float, protocol: DepositionProtocol) -> None:
     """Insert the released grains that will come within reach of the heap during the next slice."""
     if pending.size == 0:
         return
     released = pending.t <= sim.time + 1e-12
-    y, vy = _free_fall(pending.t, height, g, sim.time)
+    tau = sim.time - pending.t
+    y, vy = pending.h - 0.5 * g * tau * tau, -g * tau  # exact free fall since release
     if protocol.simulate_free_fall:
         due = released
     else:
-        n = sim.n
-        landed = ~_airborne(sim)
-        top = float(np.max(sim._y[:n][landed] + 0.5 * sim._d[:n][landed])) if np.any(landed) else 0.05
         slice_ = protocol.insert_interval
-        reach = top + protocol.insert_margin + np.abs(vy) * slice_ + 0.5 * g * slice_ * slice_
+        reach = _heap_top(sim) + protocol.insert_margin + np.abs(vy) * slice_ + 0.5 * g * slice_ * slice_
         due = released & (y - 0.5 * pending.d <= reach)
     if np.any(due):
         y, vy = y[due], vy[due]
-        _, x, d = pending.take(due)
+        x, d = pending.take(due)
         sim.add_grains(np.column_stack((x, y)), d, np.column_stack((np.zeros(y.size), vy)))

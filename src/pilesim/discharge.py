@@ -1,0 +1,123 @@
+"""Discharge (MODEL.md, "Discharge"): open the hole in a copy of a bank pile,
+run to static equilibrium, measure what the figures need."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from .arch import blocking_arch
+from .equilibrium import EquilibriumCriteria, relax
+from .params import Floor, Params
+from .pile import Pile, restore
+
+#: Discharges stop on looser thresholds than the bank piles: the flow has
+#: stopped long before (a grain in flight feels its whole weight, far above
+#: 1e-4), and s and h do not change in the residual creep.
+DISCHARGE_EQUILIBRIUM = EquilibriumCriteria(
+    force_tolerance=1e-4, kinetic_tolerance=1e-10, weight_tolerance=1e-4, check_interval=0.5, confirmations=2,
+    max_time=1500.0,
+)
+
+
+@dataclass(frozen=True)
+class DischargeProtocol:
+    """How a discharge is run and judged: ``equilibrium`` thresholds and cap;
+    ``detect_arch`` (the arch is only needed by Fig. 1 and the arch statistics)."""
+
+    equilibrium: EquilibriumCriteria = field(default_factory=lambda: DISCHARGE_EQUILIBRIUM)
+    detect_arch: bool = True
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, values: dict) -> "DischargeProtocol":
+        values = dict(values)
+        if isinstance(values.get("equilibrium"), dict):
+            values["equilibrium"] = EquilibriumCriteria(**values["equilibrium"])
+        return cls(**values)
+
+
+@dataclass
+class DischargeResult:
+    """One realisation.  ``avalanche_size`` s: grains out through the hole;
+    ``side_losses``: grains out over the open sides; ``centre_height`` h: top
+    of the highest grain crossing the line x = 0 (0 if none);
+    ``stopped_by``: 'equilibrium' or 'cap'; ``arch``: pile grain indices of
+    the blocking arch (left to right) or None; ``grains``: the final grains
+    (``grain`` is the index in the bank pile)."""
+
+    length: float
+    hole_width: float
+    pile_id: int
+    avalanche_size: int
+    side_losses: int
+    centre_height: float
+    steps: int
+    duration: float
+    stopped_by: str
+    arch: np.ndarray | None
+    grains: pd.DataFrame
+    wall_s: float
+
+    @property
+    def centre_height_over_length(self) -> float:
+        return self.centre_height / self.length
+
+    def row(self) -> dict:
+        """The tidy table row of this realisation."""
+        return {
+            "pile_id": self.pile_id, "L": self.length, "w": self.hole_width,
+            "avalanche_size": self.avalanche_size, "side_losses": self.side_losses,
+            "centre_height": self.centre_height, "centre_height_over_L": self.centre_height_over_length,
+            "remaining": len(self.grains), "arch_size": 0 if self.arch is None else len(self.arch),
+            "steps": self.steps, "duration": self.duration, "stopped_by": self.stopped_by, "wall_s": self.wall_s,
+        }
+
+
+def centre_height(x, y, d) -> float:
+    """Height of the heap on the line x = 0: the highest point where a grain crosses it."""
+    x, y, r = np.asarray(x), np.asarray(y), 0.5 * np.asarray(d)
+    on_line = np.abs(x) < r
+    if not on_line.any():
+        return 0.0
+    return float(np.max(y[on_line] + np.sqrt(r[on_line] ** 2 - x[on_line] ** 2)))
+
+
+def _check_width(w) -> float:
+    if isinstance(w, bool) or not isinstance(w, (int, float, np.floating, np.integer)) or not math.isfinite(w) or w < 0:
+        raise ValueError(f"outlet width w must be a finite number >= 0, got {w!r}")
+    return float(w)
+
+
+def discharge(pile: Pile, w: float, params: Params | None = None, protocol: DischargeProtocol | None = None) -> DischargeResult:
+    """Open a hole of width ``w`` at x = 0 under a fresh copy of ``pile`` and run to equilibrium."""
+    w = _check_width(w)
+    protocol = protocol or DischargeProtocol()
+    wall0 = time.perf_counter()
+    floor = Floor(pile.length, hole_width=w)
+    sim = restore(pile, params, floor, name=f"discharge L={pile.length:g} pile={pile.pile_id} w={w:g}")
+    reached, _ = relax(sim, protocol.equilibrium)
+    pos = sim.positions
+    d = sim.diameters
+    ids = sim.ids
+    arch = None
+    if protocol.detect_arch and w > 0 and sim.n:
+        c = sim.contacts()
+        local = blocking_arch(pos[:, 0], pos[:, 1], c["pair_i"], c["pair_j"], c["floor_i"],
+                              floor.site_x()[c["floor_site"]], w)
+        arch = None if local is None else ids[local]
+    grains = pd.DataFrame({"grain": ids, "x": pos[:, 0], "y": pos[:, 1], "d": d})
+    return DischargeResult(
+        length=pile.length, hole_width=w, pile_id=pile.pile_id,
+        avalanche_size=sim.left_through_hole, side_losses=sim.left_over_sides,
+        centre_height=centre_height(pos[:, 0], pos[:, 1], d), steps=sim.steps_done, duration=sim.time,
+        stopped_by="equilibrium" if reached else "cap", arch=arch, grains=grains,
+        wall_s=time.perf_counter() - wall0,
+    )

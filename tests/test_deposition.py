@@ -1,0 +1,87 @@
+"""Deposition: the rain, its stop rule, equilibrium, and reproducibility."""
+
+import numpy as np
+import pytest
+
+from pilesim import Params
+from pilesim.deposition import DepositionProtocol, deposit, draw_layer, pile_rng
+from pilesim.equilibrium import EquilibriumCriteria, equilibrium_figures, is_static
+from pilesim.pile import restore
+
+
+@pytest.fixture(scope="module")
+def pile25():
+    return deposit(25.0, seed=11, pile_id=3)
+
+
+def test_layer_is_half_the_floor_at_random_without_overlap():
+    rng = pile_rng(1, 75.0, 0)
+    x, d = draw_layer(rng, 75.0, 38, 0.95, 1.05)
+    assert len(x) == 38 and np.all(np.abs(x) <= 37.5) and np.all((d >= 0.95) & (d <= 1.05))
+    order = np.argsort(x)
+    gaps = np.diff(x[order]) - 0.5 * (d[order][1:] + d[order][:-1])
+    assert np.all(gaps >= 0)
+
+
+def test_pile_is_static_by_all_four_criteria(pile25):
+    assert pile25.meta["equilibrium"] is True
+    f = pile25.meta["equilibrium_figures"]
+    c = EquilibriumCriteria()
+    assert f["max_force"] <= c.force_tolerance and f["kinetic_per_grain"] <= c.kinetic_tolerance
+    assert f["weight_mismatch"] <= c.weight_tolerance and f["sliding"] == 0
+    assert pile25.meta["rain_stop"] == "stationary"
+    assert 20 < pile25.n < 150 and np.all(pile25.grains["y"] > 0)
+    # the springs that hold it up are recorded, on pairs and on the floor
+    assert (pile25.pair_contacts()["spring"] != 0).any() and (pile25.floor_contacts()["spring"] != 0).any()
+
+
+def test_the_restored_pile_is_static_too(pile25):
+    sim = restore(pile25)
+    assert is_static(equilibrium_figures(sim), EquilibriumCriteria(force_tolerance=2e-5, kinetic_tolerance=1e-14))
+
+
+def test_same_call_gives_a_bit_identical_pile(pile25):
+    again = deposit(25.0, seed=11, pile_id=3)
+    assert again.grains.equals(pile25.grains) and again.contacts.equals(pile25.contacts)
+
+
+def test_streams_depend_on_seed_length_and_pile_only():
+    a = pile_rng(5, 50.0, 2).random(4)
+    assert np.array_equal(a, pile_rng(5, 50.0, 2).random(4))
+    for other in (pile_rng(6, 50.0, 2), pile_rng(5, 75.0, 2), pile_rng(5, 50.0, 3)):
+        assert not np.array_equal(a, other.random(4))
+
+
+@pytest.mark.parametrize("length", [10.0, 25.0])
+def test_skipping_the_free_fall_changes_nothing_where_trajectories_compare(length):
+    # two layers: the grains land and settle; inserting them late at their exact
+    # free-fall state only changes round-off (amplified to ~1e-7 by the contacts)
+    a = deposit(length, 7, protocol=DepositionProtocol(max_layers=2))
+    b = deposit(length, 7, protocol=DepositionProtocol(max_layers=2, simulate_free_fall=True))
+    assert a.n == b.n
+    assert np.max(np.abs(a.grains.to_numpy() - b.grains.to_numpy())) < 1e-5
+
+
+def test_hard_cap_is_flagged_and_warned():
+    proto = DepositionProtocol(max_layers=3, equilibrium=EquilibriumCriteria(max_time=0.5))
+    with pytest.warns(RuntimeWarning, match="no static equilibrium"):
+        pile = deposit(10.0, 1, protocol=proto)
+    assert pile.meta["equilibrium"] is False
+
+
+def test_frictionless_piles_are_tiny_and_nothing_fails():
+    pile = deposit(15.0, 2, params=Params(mu=0.0), protocol=DepositionProtocol(min_layers=5, max_layers=15))
+    # without friction nothing holds a slope: a single layer at most
+    assert pile.n <= 15 and np.all(pile.grains["y"] < 1.0)
+
+
+def test_floor_too_short_to_hold_a_grain_gives_an_empty_pile():
+    # L < d/10: one floor grain, and a disk cannot rest on a single one
+    pile = deposit(0.05, 1, protocol=DepositionProtocol(min_layers=3, max_layers=5))
+    assert pile.n == 0 and pile.meta["equilibrium"] is True
+
+
+@pytest.mark.parametrize("length", [-1.0, 0.0, float("nan"), float("inf")])
+def test_bad_length(length):
+    with pytest.raises(ValueError, match="L must be"):
+        deposit(length, 1)

@@ -1,0 +1,79 @@
+"""Discharge: the observables and the extreme cases of the issue."""
+
+import numpy as np
+import pytest
+
+from pilesim import Params
+from pilesim.deposition import DepositionProtocol, deposit
+from pilesim.discharge import centre_height, discharge
+
+
+@pytest.fixture(scope="module")
+def pile():
+    return deposit(25.0, seed=21)
+
+
+def test_discharge_never_modifies_the_bank_pile(pile):
+    grains, contacts = pile.grains.copy(), pile.contacts.copy()
+    discharge(pile, 3.0)
+    assert pile.grains.equals(grains) and pile.contacts.equals(contacts)
+
+
+def test_no_hole_no_avalanche_and_the_height_is_unchanged(pile):
+    r = discharge(pile, 0.0)
+    g = pile.grains
+    assert r.avalanche_size == 0 and r.side_losses == 0 and r.stopped_by == "equilibrium"
+    assert r.centre_height == pytest.approx(centre_height(g["x"], g["y"], g["d"]), abs=1e-6)
+    assert r.arch is None
+
+
+def test_hole_wider_than_the_floor_empties_the_pile(pile):
+    r = discharge(pile, 30.0)
+    assert r.avalanche_size + r.side_losses == pile.n and r.centre_height == 0.0 and len(r.grains) == 0
+
+
+def test_hole_narrower_than_the_smallest_grain_lets_nothing_through(pile):
+    # w = 0.9 removes the sites |x| < 0.45: the gap between the floor grains left
+    # at +-0.5 is 0.9, less than d_min = 0.95
+    r = discharge(pile, 0.9)
+    assert r.avalanche_size == 0
+
+
+def test_a_wide_hole_discharges_and_the_counts_add_up(pile):
+    r = discharge(pile, 6.0)
+    assert r.avalanche_size > 0 and r.stopped_by == "equilibrium"
+    assert r.avalanche_size + r.side_losses + len(r.grains) == pile.n
+    row = r.row()
+    assert row["centre_height_over_L"] == pytest.approx(r.centre_height / 25.0)
+
+
+def test_blocked_outlet_has_an_arch_anchored_on_both_sides(pile):
+    arches = 0
+    for w in (1.5, 2.0, 2.5, 3.0):
+        r = discharge(pile, w)
+        if r.arch is None:
+            continue
+        arches += 1
+        g = r.grains.set_index("grain").loc[r.arch]
+        assert g["x"].iloc[0] < -w / 2 + 0.6 and g["x"].iloc[-1] > w / 2 - 0.6  # feet at the hole's edges
+        assert np.any(np.abs(g["x"]) < w / 2)  # it passes over the hole
+        assert r.centre_height > 0  # and the heap stands above it
+    assert arches >= 1
+
+
+def test_empty_pile_is_handled():
+    empty = deposit(0.05, 1, protocol=DepositionProtocol(min_layers=3, max_layers=5))
+    r = discharge(empty, 0.03)
+    assert (r.avalanche_size, r.side_losses, r.centre_height, r.arch) == (0, 0, 0.0, None)
+
+
+def test_frictionless_discharge_runs():
+    p = deposit(15.0, 2, params=Params(mu=0.0), protocol=DepositionProtocol(min_layers=5, max_layers=15))
+    r = discharge(p, 2.0)
+    assert r.stopped_by == "equilibrium"
+
+
+@pytest.mark.parametrize("w", [-1.0, float("nan"), float("inf"), "3"])
+def test_bad_width(pile, w):
+    with pytest.raises(ValueError, match="outlet width"):
+        discharge(pile, w)
