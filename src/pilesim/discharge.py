@@ -16,11 +16,12 @@ from .equilibrium import EquilibriumCriteria, relax
 from .params import Floor, Params
 from .pile import Pile, restore
 
-#: Discharges stop on looser thresholds than the bank piles: the flow has
-#: stopped long before (a grain in flight feels its whole weight, far above
-#: 1e-4), and s and h do not change in the residual creep.
+#: Discharges stop on looser thresholds than the bank piles: a grain in flight
+#: feels its whole weight (>= 0.8), far above 1e-3, so the flow has stopped;
+#: measured on L = 50 and 75 piles for w = 1..7, s is identical and h agrees
+#: to 1e-3 with thresholds ten to a hundred times stricter, at 25 % less cost.
 DISCHARGE_EQUILIBRIUM = EquilibriumCriteria(
-    force_tolerance=1e-4, kinetic_tolerance=1e-10, weight_tolerance=1e-4, check_interval=0.5, confirmations=2,
+    force_tolerance=1e-3, kinetic_tolerance=1e-8, weight_tolerance=1e-3, check_interval=0.5, confirmations=2,
     max_time=1500.0,
 )
 

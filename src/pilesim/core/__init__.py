@@ -8,4 +8,29 @@ value arrives as an argument.  One concept per module:
 * :mod:`neighbours` -- cell list and Verlet list with tangential-history transfer
 * :mod:`forces`     -- all contact forces of one step
 * :mod:`integrate`  -- velocity Verlet time loop, removal and compaction
+
+Numba's ``cache=True`` keys a cached function on its own file only, so an edit
+to an inlined helper in another module would leave a stale kernel.  The cache
+therefore lives in a directory named by a hash of every kernel source (and the
+Numba version): any edit compiles afresh.  ``NUMBA_CACHE_DIR`` overrides it.
 """
+
+import hashlib
+import os
+from pathlib import Path
+
+import numba
+from numba.core import config as _numba_config
+
+
+def kernel_hash() -> str:
+    h = hashlib.sha256(numba.__version__.encode())
+    for path in sorted(Path(__file__).parent.glob("*.py")):
+        h.update(path.name.encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+if not os.environ.get("NUMBA_CACHE_DIR"):
+    _base = Path(os.environ.get("PILESIM_CACHE_DIR", Path.home() / ".cache" / "pilesim"))
+    _numba_config.CACHE_DIR = str(_base / f"numba-{kernel_hash()}")

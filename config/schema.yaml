@@ -1,0 +1,129 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: pilesim workflow configuration
+description: >
+  Lengths L, outlet widths w, piles per L and the physics, numerics and protocol
+  values of pilesim.Params, DepositionProtocol and DischargeProtocol.  Unknown
+  keys are errors, so a typo stops the run before any job.
+type: object
+additionalProperties: false
+required: [lengths, widths, piles, chunk_size, seed]
+properties:
+  lengths:
+    description: floor lengths L (in mean diameters)
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: number, exclusiveMinimum: 0}
+  widths:
+    description: outlet widths w = min, min + step, ..., max
+    type: object
+    additionalProperties: false
+    required: [min, max, step]
+    properties:
+      min: {type: number, minimum: 0}
+      max: {type: number, minimum: 0}
+      step: {type: number, exclusiveMinimum: 0}
+  piles:
+    description: bank piles per L (a multiple of chunk_size)
+    type: object
+    additionalProperties: {type: integer, minimum: 1}
+  chunk_size:
+    description: piles per deposition and per discharge job
+    type: integer
+    minimum: 1
+  seed:
+    description: base seed; pile k at length L uses the stream (seed, L, k)
+    type: integer
+    minimum: 0
+  params:
+    description: pilesim.Params (contact law and numerics); omitted keys take the paper defaults
+    type: object
+    additionalProperties: false
+    properties:
+      kn: {type: number, exclusiveMinimum: 0}
+      kt: {type: number, minimum: 0}
+      mu: {type: number, minimum: 0}
+      damping_ratio: {type: number, minimum: 0}
+      clip_tensile: {type: boolean}
+      gravity: {type: number, minimum: 0}
+      diameter_min: {type: number, exclusiveMinimum: 0}
+      diameter_max: {type: number, exclusiveMinimum: 0}
+      dt: {type: [number, "null"], exclusiveMinimum: 0}
+      dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1}
+      skin: {type: number, exclusiveMinimum: 0}
+      max_overlap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.3}
+      removal_depth: {type: number, exclusiveMinimum: 0}
+  deposition:
+    description: pilesim.deposition.DepositionProtocol
+    type: object
+    additionalProperties: false
+    properties:
+      grains_per_layer: {type: [integer, "null"], minimum: 1}
+      layer_interval: {type: [number, "null"], exclusiveMinimum: 0}
+      release_height: {type: [number, "null"], exclusiveMinimum: 0}
+      stationary_window: {type: integer, minimum: 1}
+      stationary_tolerance: {type: number, minimum: 0}
+      min_layers: {type: integer, minimum: 1}
+      max_layers: {type: [integer, "null"], minimum: 1}
+      insert_margin: {type: number, minimum: 0}
+      insert_interval: {type: number, exclusiveMinimum: 0}
+      simulate_free_fall: {type: boolean}
+      equilibrium: {$ref: "#/$defs/equilibrium"}
+  discharge:
+    description: pilesim.discharge.DischargeProtocol
+    type: object
+    additionalProperties: false
+    properties:
+      detect_arch: {type: boolean}
+      equilibrium: {$ref: "#/$defs/equilibrium"}
+  statistics:
+    type: object
+    additionalProperties: false
+    properties:
+      bootstrap: {type: integer, minimum: 20, default: 1000}
+      confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.95}
+      peak: {enum: [gaussian, lorentzian], default: gaussian}
+      peak_window:
+        description: fit sigma_h(w) within this distance of its largest point (null = all widths)
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: 1.5
+  figures:
+    type: object
+    additionalProperties: false
+    properties:
+      fig1:
+        type: object
+        additionalProperties: false
+        properties:
+          length: {type: number}
+          widths: {type: array, items: {type: number, minimum: 0}}
+          pile: {type: integer, minimum: 0}
+          style: {type: object}
+      fig2:
+        type: object
+        additionalProperties: false
+        properties:
+          length: {type: number}
+          widths: {type: [array, "null"], items: {type: number}}
+          style: {type: object}
+      fig3: {$ref: "#/$defs/figure"}
+      fig4: {$ref: "#/$defs/figure"}
+      fig5: {$ref: "#/$defs/figure"}
+$defs:
+  figure:
+    type: object
+    additionalProperties: false
+    properties:
+      style: {type: object, description: matplotlib rcParams for this figure only}
+  equilibrium:
+    type: object
+    additionalProperties: false
+    properties:
+      force_tolerance: {type: number, minimum: 0}
+      kinetic_tolerance: {type: number, minimum: 0}
+      weight_tolerance: {type: number, minimum: 0}
+      max_sliding: {type: integer, minimum: 0}
+      check_interval: {type: number, exclusiveMinimum: 0}
+      confirmations: {type: integer, minimum: 1}
+      max_time: {type: number, exclusiveMinimum: 0}

@@ -1,0 +1,1 @@
+"""Statistics of the discharges (``statistics``) and the fits (``fits``)."""

@@ -1,0 +1,141 @@
+"""Peak fits of sigma_h(w) -> w_c(L), and the finite-size extrapolation w_c(1/L -> 0)."""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import curve_fit
+
+
+def gaussian(w, amplitude, centre, width, base):
+    return base + amplitude * np.exp(-0.5 * ((w - centre) / width) ** 2)
+
+
+def lorentzian(w, amplitude, centre, width, base):
+    return base + amplitude / (1.0 + ((w - centre) / width) ** 2)
+
+
+PEAKS = {"gaussian": gaussian, "lorentzian": lorentzian}
+
+
+@dataclass
+class PeakFit:
+    model: str
+    amplitude: float
+    centre: float
+    width: float
+    base: float
+    chi2_per_dof: float
+    ok: bool
+
+    def curve(self, w):
+        return PEAKS[self.model](np.asarray(w, float), self.amplitude, self.centre, self.width, self.base)
+
+
+def fit_peak(w, sigma, sigma_err=None, model: str = "gaussian", window: float | None = 1.5) -> PeakFit:
+    """Weighted least-squares fit of a peak (plus a constant) to sigma(w).
+
+    Only the points within ``window`` of the largest one are fitted (None: all):
+    on the clogging side sigma_h keeps the pile-to-pile scatter of the heap
+    height, on the draining side it is exactly zero, and one constant cannot
+    serve both.  Errors are floored at the median positive error, because a
+    width where every pile drained has a bootstrap error of exactly zero,
+    which would otherwise pin the fit.  The centre is kept inside the sampled
+    range; ``ok`` is False when the fit fails or its centre sits on an end of
+    the fitted range (no peak inside).
+    """
+    if model not in PEAKS:
+        raise ValueError(f"unknown peak model {model!r}; choose one of {sorted(PEAKS)}")
+    w = np.asarray(w, float)
+    sigma = np.asarray(sigma, float)
+    good = np.isfinite(sigma)
+    err = None
+    if sigma_err is not None:
+        err = np.asarray(sigma_err, float)
+        positive = err[good & (err > 0)]
+        floor = float(np.median(positive)) if positive.size else 1e-12
+        err = np.maximum(err, floor)[good]
+    w, sigma = w[good], sigma[good]
+    if window is not None and sigma.size and np.any(sigma > 0):
+        near = np.abs(w - w[int(np.argmax(sigma))]) <= window + 1e-9
+        w, sigma = w[near], sigma[near]
+        err = err[near] if err is not None else None
+    if w.size < 4 or not np.any(sigma > 0):
+        return PeakFit(model, np.nan, np.nan, np.nan, np.nan, np.nan, False)
+    k = int(np.argmax(sigma))
+    span = float(w.max() - w.min())
+    step = float(np.min(np.diff(np.unique(w)))) if w.size > 1 else 1.0
+    p0 = [sigma[k] - np.min(sigma), w[k], max(span / 8, step), float(np.min(sigma))]
+    lower = [0.0, w.min(), 0.25 * step, -np.inf]
+    upper = [np.inf, w.max(), span, np.inf]
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            popt, _ = curve_fit(PEAKS[model], w, sigma, p0=p0, sigma=err, absolute_sigma=err is not None,
+                                bounds=(lower, upper), maxfev=20000)
+    except (RuntimeError, ValueError):
+        return PeakFit(model, np.nan, np.nan, np.nan, np.nan, np.nan, False)
+    resid = (sigma - PEAKS[model](w, *popt)) / (err if err is not None else 1.0)
+    dof = max(w.size - 4, 1)
+    inside = w.min() + 0.5 * step <= popt[1] <= w.max() - 0.5 * step
+    return PeakFit(model, *map(float, popt), float(np.sum(resid**2) / dof), bool(inside))
+
+
+def bootstrap_centres(w, sigma_replicates: np.ndarray, sigma_err, model: str, window: float | None = 1.5) -> np.ndarray:
+    """w_c of each bootstrap replicate of sigma(w) (NaN where that fit failed)."""
+    out = np.full(sigma_replicates.shape[0], np.nan)
+    for b, row in enumerate(sigma_replicates):
+        f = fit_peak(w, row, sigma_err, model, window)
+        if f.ok:
+            out[b] = f.centre
+    return out
+
+
+@dataclass
+class LinearFit:
+    intercept: float
+    slope: float
+    intercept_err: float
+    slope_err: float
+    chi2_per_dof: float
+    dof: int
+
+
+def weighted_line(x, y, y_err) -> LinearFit:
+    """y = intercept + slope x, weights 1/y_err^2; errors from the covariance
+    (scaled by chi2/dof when dof > 0, so that scatter beyond the error bars widens them)."""
+    x, y, e = (np.asarray(a, float) for a in (x, y, y_err))
+    wgt = 1.0 / np.maximum(e, 1e-12) ** 2
+    a = np.column_stack([np.ones_like(x), x])
+    cov = np.linalg.inv(a.T @ (a * wgt[:, None]))
+    coef = cov @ (a.T @ (wgt * y))
+    resid = y - a @ coef
+    dof = x.size - 2
+    chi2 = float(np.sum(wgt * resid**2) / dof) if dof > 0 else float("nan")
+    scale = max(chi2, 1.0) if dof > 0 else 1.0
+    return LinearFit(float(coef[0]), float(coef[1]), float(np.sqrt(cov[0, 0] * scale)),
+                     float(np.sqrt(cov[1, 1] * scale)), chi2, dof)
+
+
+def extrapolate_critical_width(lengths, wc, wc_err, wc_replicates: dict | None = None, confidence: float = 0.95):
+    """w_c(inf) from w_c(L) = w_c(inf) + a / L.  With bootstrap replicates of
+    each w_c(L), the interval is the percentile interval of the refitted
+    intercepts; else the covariance interval (+-1.96 sigma at 95 %)."""
+    lengths = np.asarray(lengths, float)
+    fit = weighted_line(1.0 / lengths, wc, wc_err)
+    alpha = 0.5 * (1 - confidence)
+    lo = hi = np.nan
+    if wc_replicates:
+        reps = np.column_stack([wc_replicates[float(length)] for length in lengths])
+        keep = np.all(np.isfinite(reps), axis=1)
+        inter = [weighted_line(1.0 / lengths, r, wc_err).intercept for r in reps[keep]]
+        if len(inter) >= 20:
+            lo, hi = np.quantile(inter, [alpha, 1 - alpha])
+    if not np.isfinite(lo):
+        from scipy.stats import norm
+
+        z = norm.ppf(1 - alpha)
+        lo, hi = fit.intercept - z * fit.intercept_err, fit.intercept + z * fit.intercept_err
+    return fit, float(lo), float(hi)

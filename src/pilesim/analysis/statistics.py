@@ -1,0 +1,81 @@
+"""Avalanche-size distributions and the centre-height statistics, with
+bootstrap confidence intervals.
+
+Bootstrap replicates resample *piles*: the discharges of one pile at all
+widths share its random history, so a replicate draws pile ids with
+replacement and uses each drawn pile's row at every width.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+
+def complementary_cdf(sizes) -> pd.DataFrame:
+    """F(s) = P(S >= s) at each observed size s (semi-log plots of Fig. 2)."""
+    s = np.sort(np.asarray(sizes, dtype=np.int64))
+    if s.size == 0:
+        return pd.DataFrame({"s": np.zeros(0, dtype=np.int64), "F": np.zeros(0)})
+    values, first = np.unique(s, return_index=True)
+    return pd.DataFrame({"s": values, "F": 1.0 - first / s.size})
+
+
+def cdf_table(discharges: pd.DataFrame) -> pd.DataFrame:
+    parts = []
+    for (length, w), g in discharges.groupby(["L", "w"], sort=True):
+        c = complementary_cdf(g["avalanche_size"])
+        c.insert(0, "w", w)
+        c.insert(0, "L", length)
+        c["realisations"] = len(g)
+        parts.append(c)
+    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=["L", "w", "s", "F", "realisations"])
+
+
+def bootstrap_pile_ids(pile_ids: np.ndarray, replicates: int, seed: int) -> np.ndarray:
+    """(replicates, n) resampled pile ids, from a fixed stream."""
+    rng = np.random.default_rng(seed)
+    return rng.choice(pile_ids, size=(replicates, pile_ids.size), replace=True)
+
+
+def height_matrix(discharges: pd.DataFrame, length: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(widths, pile ids, h/L matrix [pile, width]) for one L; NaN where a (pile, w) is missing."""
+    d = discharges[discharges["L"] == length]
+    table = d.pivot_table(index="pile_id", columns="w", values="centre_height_over_L", aggfunc="first")
+    return table.columns.to_numpy(float), table.index.to_numpy(), table.to_numpy(float)
+
+
+def height_statistics(discharges: pd.DataFrame, replicates: int = 1000, confidence: float = 0.95,
+                      seed: int = 0) -> tuple[pd.DataFrame, dict[float, np.ndarray]]:
+    """<h>/L and sigma_h/L per (L, w) with bootstrap intervals.
+
+    Returns the table and, per L, the bootstrap replicates of sigma_h/L as an
+    array [replicate, width] (the peak fits reuse them).
+    """
+    rows = []
+    sigma_reps: dict[float, np.ndarray] = {}
+    alpha = 0.5 * (1.0 - confidence)
+    for length in sorted(discharges["L"].unique()):
+        widths, piles, h = height_matrix(discharges, length)
+        mean = np.nanmean(h, axis=0)
+        sigma = np.nanstd(h, axis=0, ddof=1) if h.shape[0] > 1 else np.zeros(h.shape[1])
+        picks = bootstrap_pile_ids(np.arange(h.shape[0]), replicates, seed + int(round(length * 1000)))
+        hb = h[picks]  # [replicate, pile, width]
+        mean_b = np.nanmean(hb, axis=1)
+        sigma_b = np.nanstd(hb, axis=1, ddof=1) if h.shape[0] > 1 else np.zeros((replicates, h.shape[1]))
+        sigma_reps[float(length)] = sigma_b
+        for k, w in enumerate(widths):
+            rows.append({
+                "L": float(length), "w": float(w), "realisations": int(np.sum(~np.isnan(h[:, k]))),
+                "mean_h_over_L": mean[k],
+                "mean_lo": np.quantile(mean_b[:, k], alpha), "mean_hi": np.quantile(mean_b[:, k], 1 - alpha),
+                "sigma_h_over_L": sigma[k],
+                "sigma_lo": np.quantile(sigma_b[:, k], alpha), "sigma_hi": np.quantile(sigma_b[:, k], 1 - alpha),
+                "sigma_se": float(np.std(sigma_b[:, k], ddof=1)) if replicates > 1 else 0.0,
+            })
+    return pd.DataFrame(rows), sigma_reps
+
+
+def pile_sizes(meta_rows: list[dict]) -> pd.DataFrame:
+    """N per bank pile, with its deposition cost."""
+    return pd.DataFrame(meta_rows)

@@ -1,0 +1,203 @@
+"""What the workflow's scripts call: one function per rule, plain values in,
+files out (written atomically).  The scripts only unpack ``snakemake``."""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+from .analysis import fits, statistics
+from .config import make_deposition, make_discharge, make_params
+from .deposition import deposit
+from .discharge import discharge
+from .pile import atomic_write, read_bank, write_bank
+
+log = logging.getLogger("pilesim")
+
+
+def setup_logging(path: str | None) -> None:
+    handlers = [logging.FileHandler(path, mode="w")] if path else [logging.StreamHandler()]
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s", handlers=handlers, force=True)
+    logging.captureWarnings(True)
+
+
+def write_table(df: pd.DataFrame, path: str | Path) -> None:
+    atomic_write(path, lambda tmp: df.to_parquet(tmp, index=False, compression="zstd"))
+
+
+def write_json(obj, path: str | Path) -> None:
+    def dump(tmp):
+        with open(tmp, "w") as fh:
+            json.dump(obj, fh, indent=2, sort_keys=True)
+            fh.write("\n")
+
+    atomic_write(path, dump)
+
+
+def compile_kernels(out: str) -> None:
+    """Compile (or load) every kernel once, before jobs fan out, so they do not race on the cache."""
+    from .core import kernel_hash
+
+    t0 = time.perf_counter()
+    pile = deposit(3.0, seed=0, protocol=make_deposition({"min_layers": 2, "max_layers": 3}))
+    discharge(pile, 1.0)
+    write_json({"kernel_hash": kernel_hash(), "compile_s": time.perf_counter() - t0}, out)
+
+
+def deposit_chunk(length: float, seed: int, pile_ids: Sequence[int], physics: dict, protocol: dict, out: str) -> None:
+    params, proto = make_params(physics), make_deposition(protocol)
+    piles = []
+    for done, k in enumerate(pile_ids, start=1):
+        pile = deposit(length, seed, params, proto, pile_id=int(k))
+        piles.append(pile)
+        m = pile.meta
+        log.info("L=%g pile %d: N=%d, %d layers, %d steps, %.1f s -- piles done %d/%d", length, k, pile.n,
+                 m["layers"], m["steps"], m["wall_s"], done, len(pile_ids))
+    write_bank(piles, out)
+
+
+def bank_table(banks: Sequence[str], out: str) -> None:
+    """One row per bank pile: N and the cost of its deposition."""
+    rows = []
+    for path in banks:
+        for p in read_bank(path):
+            m = p.meta
+            rows.append({"L": m["L"], "pile_id": m["pile_id"], "N": p.n, "layers": m["layers"], "steps": m["steps"],
+                         "simulated_time": m["time"], "wall_s": m["wall_s"], "equilibrium": m["equilibrium"],
+                         "side_losses": m["left_over_sides"]})
+    write_table(pd.DataFrame(rows), out)
+
+
+def discharge_chunk(bank: str, w: float, physics: dict, protocol: dict, out: str) -> None:
+    params, proto = make_params(physics), make_discharge(protocol)
+    piles = read_bank(bank)
+    rows = []
+    for done, pile in enumerate(piles, start=1):
+        r = discharge(pile, w, params, proto)
+        rows.append(r.row())
+        log.info("L=%g w=%g pile %d: s=%d, h/L=%.4f, %s after %d steps -- piles done %d/%d", pile.length, w,
+                 pile.pile_id, r.avalanche_size, r.centre_height_over_length, r.stopped_by, r.steps, done, len(piles))
+        if r.stopped_by != "equilibrium":
+            log.warning("L=%g w=%g pile %d stopped by the time cap", pile.length, w, pile.pile_id)
+    write_table(pd.DataFrame(rows), out)
+
+
+def discharge_snapshot(bank: str, pile_id: int, w: float, physics: dict, protocol: dict, out: str) -> None:
+    """A discharge whose final grains and arch are kept (Fig. 1)."""
+    from .pile import Pile
+
+    pile = Pile.read_parquet(bank, pile_id=pile_id)
+    r = discharge(pile, w, make_params(physics), make_discharge({**protocol, "detect_arch": True}))
+    g = r.grains.copy()
+    g["in_arch"] = g["grain"].isin(r.arch if r.arch is not None else [])
+    g.attrs = {}
+    df = g.assign(w=w, avalanche_size=r.avalanche_size, centre_height=r.centre_height, pile_id=pile_id)
+    if df.empty:
+        df = pd.DataFrame([{"grain": -1, "x": np.nan, "y": np.nan, "d": np.nan, "in_arch": False, "w": w,
+                            "avalanche_size": r.avalanche_size, "centre_height": r.centre_height, "pile_id": pile_id}])
+    write_table(df, out)
+
+
+def concat_tables(inputs: Sequence[str], out: str) -> None:
+    write_table(pd.concat([pd.read_parquet(p) for p in inputs], ignore_index=True), out)
+
+
+def cdf(discharges: Sequence[str], out: str) -> None:
+    d = pd.concat([pd.read_parquet(p) for p in discharges], ignore_index=True)
+    write_table(statistics.cdf_table(d), out)
+
+
+def heights(discharges: Sequence[str], replicates: int, confidence: float, seed: int, out: str, out_reps: str) -> None:
+    d = pd.concat([pd.read_parquet(p) for p in discharges], ignore_index=True)
+    table, reps = statistics.height_statistics(d, replicates, confidence, seed)
+    write_table(table, out)
+    rows = [pd.DataFrame({"L": length, "replicate": np.repeat(np.arange(r.shape[0]), r.shape[1]),
+                          "w": np.tile(table[table["L"] == length]["w"].to_numpy(), r.shape[0]),
+                          "sigma_h_over_L": r.ravel()}) for length, r in reps.items()]
+    write_table(pd.concat(rows, ignore_index=True), out_reps)
+
+
+def peaks(height_table: str, replicates_table: str, model: str, window: float | None, confidence: float, out: str,
+          out_reps: str) -> None:
+    """w_c(L): the peak of sigma_h(w), with a bootstrap interval from the pile-resampled replicates."""
+    h = pd.read_parquet(height_table)
+    reps = pd.read_parquet(replicates_table)
+    rows, rep_rows = [], []
+    alpha = 0.5 * (1 - confidence)
+    for length in sorted(h["L"].unique()):
+        t = h[h["L"] == length].sort_values("w")
+        w = t["w"].to_numpy()
+        f = fits.fit_peak(w, t["sigma_h_over_L"].to_numpy(), t["sigma_se"].to_numpy(), model, window)
+        r = reps[reps["L"] == length].pivot(index="replicate", columns="w", values="sigma_h_over_L")[w].to_numpy()
+        centres = fits.bootstrap_centres(w, r, t["sigma_se"].to_numpy(), model, window)
+        good = centres[np.isfinite(centres)]
+        lo, hi = (np.quantile(good, [alpha, 1 - alpha]) if good.size >= 20 else (np.nan, np.nan))
+        rows.append({"L": float(length), "model": model, "window": window, "w_c": f.centre, "w_c_lo": lo, "w_c_hi": hi,
+                     "w_c_se": float(np.std(good, ddof=1)) if good.size > 1 else np.nan, "amplitude": f.amplitude,
+                     "width": f.width, "base": f.base, "chi2_per_dof": f.chi2_per_dof,
+                     "ok": bool(f.ok and np.isfinite(lo)), "bootstrap_ok_fraction": good.size / max(centres.size, 1)})
+        rep_rows.append(pd.DataFrame({"L": float(length), "replicate": np.arange(centres.size), "w_c": centres}))
+    write_table(pd.DataFrame(rows), out)
+    write_table(pd.concat(rep_rows, ignore_index=True), out_reps)
+
+
+def critical_width(peak_table: str, replicates_table: str, confidence: float, out: str) -> None:
+    p = pd.read_parquet(peak_table)
+    ok = p[p["ok"]]
+    result = {"ok": False, "lengths_used": ok["L"].tolist(), "confidence": confidence}
+    if len(ok) >= 2:
+        reps = pd.read_parquet(replicates_table)
+        by_length = {float(L): reps[reps["L"] == L].sort_values("replicate")["w_c"].to_numpy() for L in ok["L"]}
+        fit, lo, hi = fits.extrapolate_critical_width(ok["L"], ok["w_c"], ok["w_c_se"], by_length, confidence)
+        result.update({"ok": True, "w_c_inf": fit.intercept, "w_c_inf_lo": lo, "w_c_inf_hi": hi,
+                       "w_c_inf_se": fit.intercept_err, "slope": fit.slope, "slope_se": fit.slope_err,
+                       "chi2_per_dof": fit.chi2_per_dof, "dof": fit.dof})
+    write_json(result, out)
+
+
+def summary(bank_tables: Sequence[str], peak_table: str, critical_json: str, out_csv: str, out_md: str) -> None:
+    banks = pd.concat([pd.read_parquet(p) for p in bank_tables], ignore_index=True)
+    p = pd.read_parquet(peak_table).set_index("L")
+    with open(critical_json) as fh:
+        crit = json.load(fh)
+    rows = []
+    for length, g in banks.groupby("L"):
+        pk = p.loc[length] if length in p.index else None
+        rows.append({
+            "L": length, "piles": len(g), "N_mean": g["N"].mean(), "N_sd": g["N"].std(ddof=1) if len(g) > 1 else 0.0,
+            "deposition_wall_s_mean": g["wall_s"].mean(), "piles_not_at_equilibrium": int((~g["equilibrium"]).sum()),
+            "w_c": None if pk is None else pk["w_c"], "w_c_lo": None if pk is None else pk["w_c_lo"],
+            "w_c_hi": None if pk is None else pk["w_c_hi"], "peak_chi2_per_dof": None if pk is None else pk["chi2_per_dof"],
+            "peak_fit_ok": None if pk is None else bool(pk["ok"]),
+        })
+    table = pd.DataFrame(rows)
+    if crit.get("ok"):
+        extra = {"L": "inf", "w_c": crit["w_c_inf"], "w_c_lo": crit["w_c_inf_lo"], "w_c_hi": crit["w_c_inf_hi"],
+                 "peak_chi2_per_dof": crit["chi2_per_dof"]}
+        table = pd.concat([table, pd.DataFrame([extra])], ignore_index=True)
+    atomic_write(out_csv, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
+    lines = ["| L | piles | N (mean ± sd) | w_c (CI) | peak fit χ²/dof |", "|---|---|---|---|---|"]
+    for _, r in table.iterrows():
+        if r["L"] == "inf":
+            lines.append(f"| ∞ (fit in 1/L) | | | {r['w_c']:.3f} [{r['w_c_lo']:.3f}, {r['w_c_hi']:.3f}] | "
+                         f"{r['peak_chi2_per_dof']:.2f} (linear fit) |")
+        else:
+            wc = (f"{r['w_c']:.3f} [{r['w_c_lo']:.3f}, {r['w_c_hi']:.3f}]" if r["peak_fit_ok"] else "no peak fitted")
+            lines.append(f"| {r['L']:g} | {int(r['piles'])} | {r['N_mean']:.1f} ± {r['N_sd']:.1f} | {wc} | "
+                         f"{r['peak_chi2_per_dof']:.2f} |")
+    if not crit.get("ok"):
+        lines.append("")
+        lines.append("w_c(∞): not extrapolated (fewer than two lengths with a fitted peak).")
+    lines.append("")
+    lines.append(f"Intervals: {100 * crit.get('confidence', 0.95):.0f} % bootstrap over piles.")
+
+    def write(tmp):
+        Path(tmp).write_text("\n".join(lines) + "\n")
+
+    atomic_write(out_md, write)

@@ -1,0 +1,1 @@
+"""The paper's figures, drawn from statistics tables and piles only."""

@@ -1,0 +1,67 @@
+"""Statistics and fits on synthetic data with known answers."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pilesim.analysis import fits, statistics
+
+
+def test_complementary_cdf():
+    c = statistics.complementary_cdf([0, 0, 1, 3, 3, 3])
+    assert c["s"].tolist() == [0, 1, 3]
+    assert c["F"].tolist() == pytest.approx([1.0, 4 / 6, 3 / 6])
+
+
+def test_exponential_tail_is_recovered_from_the_cdf():
+    rng = np.random.default_rng(0)
+    s = rng.geometric(0.1, 20000)
+    c = statistics.complementary_cdf(s)
+    tail = c[(c["s"] > 5) & (c["s"] < 40)]
+    slope = np.polyfit(tail["s"], np.log(tail["F"]), 1)[0]
+    assert slope == pytest.approx(np.log(0.9), rel=0.05)
+
+
+@pytest.mark.parametrize("model", ["gaussian", "lorentzian"])
+def test_peak_fit_recovers_the_centre(model):
+    w = np.arange(1.0, 7.01, 0.5)
+    truth = fits.PEAKS[model](w, 0.2, 4.6, 0.5, 0.01)
+    rng = np.random.default_rng(1)
+    noisy = truth + rng.normal(0, 0.003, w.size)
+    f = fits.fit_peak(w, noisy, np.full(w.size, 0.003), model)  # default window around the maximum
+    assert f.ok and f.centre == pytest.approx(4.6, abs=0.05)
+    # over all 13 points (9 dof) the chi2/dof of a correct model lies in [0.3, 2.1] 95 % of the time
+    full = fits.fit_peak(w, noisy, np.full(w.size, 0.003), model, window=None)
+    assert full.centre == pytest.approx(4.6, abs=0.05) and 0.2 < full.chi2_per_dof < 2.5
+
+
+def test_monotonic_data_has_no_peak_inside():
+    w = np.arange(1.0, 7.01, 0.5)
+    assert not fits.fit_peak(w, w * 0.01).ok
+
+
+def test_weighted_line_and_extrapolation_cover_the_truth():
+    rng = np.random.default_rng(2)
+    lengths = np.array([25.0, 50.0, 75.0, 100.0, 125.0])
+    err = np.full(5, 0.05)
+    covered = 0
+    for trial in range(200):
+        wc = 5.0 - 20.0 / lengths + rng.normal(0, 0.05, 5)
+        fit, lo, hi = fits.extrapolate_critical_width(lengths, wc, err)
+        covered += lo <= 5.0 <= hi
+    # a 95 % interval covers the truth in about 95 % of trials
+    assert 0.88 <= covered / 200 <= 0.99
+
+
+def test_height_statistics_resample_piles_and_bracket_the_estimate():
+    rng = np.random.default_rng(3)
+    rows = []
+    for pile in range(40):
+        for w in (1.0, 3.0, 5.0):
+            h = 10.0 if w < 4 or rng.random() < 0.5 else 0.0
+            rows.append({"L": 20.0, "w": w, "pile_id": pile, "centre_height_over_L": h / 20.0})
+    table, reps = statistics.height_statistics(pd.DataFrame(rows), replicates=400, seed=1)
+    t = table.set_index("w")
+    assert t.loc[1.0, "sigma_h_over_L"] == 0.0 and t.loc[5.0, "sigma_h_over_L"] > 0.2
+    assert t.loc[5.0, "mean_lo"] <= t.loc[5.0, "mean_h_over_L"] <= t.loc[5.0, "mean_hi"]
+    assert reps[20.0].shape == (400, 3)

@@ -1,0 +1,131 @@
+"""The Snakemake workflow on config/test.yaml: a full run, the partial-rerun rules
+(judged by dry-run job lists), validation before any job, lint and format."""
+
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def snakemake(workdir, *args, check=True):
+    proc = subprocess.run(["snakemake", *args], cwd=workdir, capture_output=True, text=True, timeout=900)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    return proc
+
+
+def planned_jobs(workdir, configfile):
+    """{rule: count} of a dry run."""
+    out = snakemake(workdir, "-n", "--configfile", configfile, "--cores", "1").stdout
+    jobs = {}
+    block = out.split("Job stats:")[-1] if "Job stats:" in out else ""
+    for line in block.splitlines():
+        m = re.match(r"^(\w+)\s+(\d+)$", line.strip())
+        if m and m.group(1) != "total":
+            jobs[m.group(1)] = int(m.group(2))
+    return jobs
+
+
+@pytest.fixture(scope="module")
+def project(tmp_path_factory):
+    """A copy of the workflow with config/test.yaml run to completion."""
+    work = tmp_path_factory.mktemp("workflow")
+    for name in ("Snakefile", "workflow", "config"):
+        src = REPO / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / name)
+    snakemake(work, "--cores", "2", "--configfile", "config/test.yaml")
+    return work
+
+
+def variant(project, name, edit):
+    cfg = yaml.safe_load((project / "config" / "test.yaml").read_text())
+    edit(cfg)
+    path = project / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    return path.name
+
+
+def test_full_run_makes_all_five_figures_and_the_summary(project):
+    for n in range(1, 6):
+        for ext in ("pdf", "png"):
+            assert (project / "figures" / f"fig{n}.{ext}").stat().st_size > 1000
+    summary = (project / "results" / "summary.csv").read_text()
+    assert "N_mean" in summary and "w_c" in summary
+    for rule_log in ("deposit", "discharge"):
+        assert any("piles done" in p.read_text() for p in (project / "logs" / rule_log).glob("*.log"))
+    assert list((project / "benchmarks").rglob("*.tsv"))
+
+
+def test_nothing_to_do_after_a_run(project):
+    assert planned_jobs(project, "config/test.yaml") == {}
+
+
+def test_adding_widths_adds_only_discharge_jobs_and_what_depends_on_them(project):
+    cfg = variant(project, "wider", lambda c: c["widths"].update(max=7.0))
+    jobs = planned_jobs(project, cfg)
+    assert jobs.get("discharge_chunk") == 4  # one new width x 2 lengths x 2 chunks
+    assert not any(rule.startswith("deposit") for rule in jobs)
+    assert "figures_fig1" not in jobs  # Fig. 1's widths did not change
+
+
+def test_adding_piles_adds_only_the_new_chunks(project):
+    cfg = variant(project, "more", lambda c: c["piles"].update({10: 6}))
+    jobs = planned_jobs(project, cfg)
+    assert jobs.get("deposit_chunk") == 1  # chunk 2 of L = 10 only
+    assert jobs.get("discharge_chunk") == 6  # its discharges at the 6 widths
+    assert "deposit_compile_kernels" not in jobs
+
+
+def test_changing_physics_reruns_everything_downstream(project):
+    cfg = variant(project, "slippery", lambda c: c["params"].update(mu=0.5))
+    jobs = planned_jobs(project, cfg)
+    assert jobs.get("deposit_chunk") == 4 and jobs.get("discharge_chunk") == 24
+    assert all(jobs.get(f"figures_fig{n}") == 1 for n in range(1, 6))
+
+
+def test_a_figure_style_reruns_only_that_figure(project):
+    cfg = variant(project, "styled", lambda c: c["figures"].update(fig3={"style": {"font.size": 10}}))
+    jobs = planned_jobs(project, cfg)
+    assert set(jobs) - {"all", "report_config"} == {"figures_fig3"}
+
+
+def test_reruns_are_byte_identical(project):
+    before = (project / "figures" / "fig4.pdf").read_bytes(), (project / "results" / "summary.csv").read_bytes()
+    snakemake(project, "--cores", "1", "--configfile", "config/test.yaml", "--forcerun", "statistics_heights")
+    after = (project / "figures" / "fig4.pdf").read_bytes(), (project / "results" / "summary.csv").read_bytes()
+    assert before == after
+
+
+def test_bad_config_stops_before_any_job_naming_the_key(project):
+    for name, edit, key in [
+        ("typo", lambda c: c.update(lenghts=[10]), "lenghts"),
+        ("negative", lambda c: c["params"].update(kn=-5), "kn"),
+        ("ragged", lambda c: c["piles"].update({10: 3}), "piles"),
+    ]:
+        proc = snakemake(project, "-n", "--configfile", variant(project, name, edit), check=False)
+        assert proc.returncode != 0
+        assert key in proc.stdout + proc.stderr
+        assert "deposit_chunk" not in proc.stdout
+
+
+def test_report_has_the_figures_the_summary_and_the_configuration(project):
+    snakemake(project, "--configfile", "config/test.yaml", "--report", "report.html")
+    html = (project / "report.html").read_text(errors="replace")
+    for item in ("fig1.pdf", "fig5.pdf", "summary.md", "config_used.yaml"):
+        assert item in html
+
+
+def test_lint_is_clean():
+    proc = snakemake(REPO, "--lint", "--configfile", "config/test.yaml", check=False)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_snakefmt_is_clean():
+    files = [REPO / "Snakefile", *sorted((REPO / "workflow" / "rules").glob("*.smk"))]
+    proc = subprocess.run(["snakefmt", "--check", *map(str, files)], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr

@@ -1,0 +1,104 @@
+# Stage 4: Figs 1-5.  Each figure has its own style params, so a style change
+# reruns only that figure.
+
+
+rule figures_fig1:
+    input:
+        bank=lambda wc: bank_chunk_of_pile(
+            figure_length("fig1"), FIGS.get("fig1", {}).get("pile", 0)
+        ),
+        snapshots=lambda wc: expand(
+            "results/L{L}/snapshots/w{w}.parquet",
+            L=figure_length("fig1"),
+            w=fig1_widths(),
+        ),
+    output:
+        pdf=report("figures/fig1.pdf", caption="../report/fig1.rst", category="Figures"),
+        png="figures/fig1.png",
+    log:
+        "logs/figures/fig1.log",
+    benchmark:
+        "benchmarks/figures/fig1.tsv"
+    conda:
+        ENV
+    params:
+        pile_id=FIGS.get("fig1", {}).get("pile", 0),
+        style=FIGS.get("fig1", {}).get("style", {}),
+    script:
+        "../scripts/fig1.py"
+
+
+rule figures_fig2:
+    input:
+        "results/statistics/avalanche_cdf.parquet",
+    output:
+        pdf=report("figures/fig2.pdf", caption="../report/fig2.rst", category="Figures"),
+        png="figures/fig2.png",
+    log:
+        "logs/figures/fig2.log",
+    benchmark:
+        "benchmarks/figures/fig2.tsv"
+    conda:
+        ENV
+    params:
+        length=float(figure_length("fig2")),
+        widths=FIGS.get("fig2", {}).get("widths"),
+        style=FIGS.get("fig2", {}).get("style", {}),
+    script:
+        "../scripts/fig2.py"
+
+
+rule figures_fig3:
+    input:
+        "results/statistics/heights.parquet",
+    output:
+        pdf=report("figures/fig3.pdf", caption="../report/fig3.rst", category="Figures"),
+        png="figures/fig3.png",
+    log:
+        "logs/figures/fig3.log",
+    benchmark:
+        "benchmarks/figures/fig3.tsv"
+    conda:
+        ENV
+    params:
+        style=FIGS.get("fig3", {}).get("style", {}),
+    script:
+        "../scripts/fig3.py"
+
+
+rule figures_fig4:
+    input:
+        heights="results/statistics/heights.parquet",
+        peaks="results/statistics/peaks.parquet",
+    output:
+        pdf=report("figures/fig4.pdf", caption="../report/fig4.rst", category="Figures"),
+        png="figures/fig4.png",
+    log:
+        "logs/figures/fig4.log",
+    benchmark:
+        "benchmarks/figures/fig4.tsv"
+    conda:
+        ENV
+    params:
+        style=FIGS.get("fig4", {}).get("style", {}),
+    script:
+        "../scripts/fig4.py"
+
+
+rule figures_fig5:
+    input:
+        peaks="results/statistics/peaks.parquet",
+        critical="results/statistics/critical_width.json",
+    output:
+        pdf=report("figures/fig5.pdf", caption="../report/fig5.rst", category="Figures"),
+        png="figures/fig5.png",
+    log:
+        "logs/figures/fig5.log",
+    benchmark:
+        "benchmarks/figures/fig5.tsv"
+    conda:
+        ENV
+    params:
+        style=FIGS.get("fig5", {}).get("style", {}),
+    script:
+        "../scripts/fig5.py"

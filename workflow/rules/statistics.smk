@@ -1,0 +1,96 @@
+# Stage 3: F(s), <h>/L and sigma_h/L with bootstrap intervals, peak fits -> w_c(L),
+# the finite-size extrapolation -> w_c(inf), and the summary table.
+
+
+rule statistics_cdf:
+    input:
+        expand("results/L{L}/discharges.parquet", L=LENGTHS),
+    output:
+        "results/statistics/avalanche_cdf.parquet",
+    log:
+        "logs/statistics/cdf.log",
+    benchmark:
+        "benchmarks/statistics/cdf.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/cdf.py"
+
+
+rule statistics_heights:
+    input:
+        expand("results/L{L}/discharges.parquet", L=LENGTHS),
+    output:
+        table="results/statistics/heights.parquet",
+        replicates="results/statistics/sigma_bootstrap.parquet",
+    log:
+        "logs/statistics/heights.log",
+    benchmark:
+        "benchmarks/statistics/heights.tsv"
+    conda:
+        ENV
+    params:
+        replicates=STATS.get("bootstrap", 1000),
+        confidence=STATS.get("confidence", 0.95),
+        seed=config["seed"],
+    script:
+        "../scripts/heights.py"
+
+
+rule statistics_peaks:
+    input:
+        table="results/statistics/heights.parquet",
+        replicates="results/statistics/sigma_bootstrap.parquet",
+    output:
+        table="results/statistics/peaks.parquet",
+        replicates="results/statistics/critical_width_bootstrap.parquet",
+    log:
+        "logs/statistics/peaks.log",
+    benchmark:
+        "benchmarks/statistics/peaks.tsv"
+    conda:
+        ENV
+    params:
+        model=STATS.get("peak", "gaussian"),
+        window=STATS.get("peak_window", 1.5),
+        confidence=STATS.get("confidence", 0.95),
+    script:
+        "../scripts/peaks.py"
+
+
+rule statistics_critical_width:
+    input:
+        table="results/statistics/peaks.parquet",
+        replicates="results/statistics/critical_width_bootstrap.parquet",
+    output:
+        "results/statistics/critical_width.json",
+    log:
+        "logs/statistics/critical_width.log",
+    benchmark:
+        "benchmarks/statistics/critical_width.tsv"
+    conda:
+        ENV
+    params:
+        confidence=STATS.get("confidence", 0.95),
+    script:
+        "../scripts/critical_width.py"
+
+
+rule statistics_summary:
+    input:
+        banks=expand("results/L{L}/bank.parquet", L=LENGTHS),
+        peaks="results/statistics/peaks.parquet",
+        critical="results/statistics/critical_width.json",
+    output:
+        csv="results/summary.csv",
+        md=report(
+            "results/summary.md", caption="../report/summary.rst", category="Summary"
+        ),
+    log:
+        "logs/statistics/summary.log",
+    benchmark:
+        "benchmarks/statistics/summary.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/summary.py"
