@@ -59,7 +59,10 @@ def test_skipping_the_free_fall_changes_nothing_where_trajectories_compare(lengt
     a = deposit(length, 7, protocol=DepositionProtocol(max_layers=2))
     b = deposit(length, 7, protocol=DepositionProtocol(max_layers=2, simulate_free_fall=True))
     assert a.n == b.n
-    assert np.max(np.abs(a.grains.to_numpy() - b.grains.to_numpy())) < 1e-5
+    # grains may be inserted in another order: compare the piles as sets (sorted by x)
+    ga = a.grains.sort_values("x").to_numpy()
+    gb = b.grains.sort_values("x").to_numpy()
+    assert np.max(np.abs(ga - gb)) < 1e-5
 
 
 def test_hard_cap_is_flagged_and_warned():

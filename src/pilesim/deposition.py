@@ -36,8 +36,10 @@ class DepositionProtocol:
     last ``stationary_window`` layers differs from that of the window before
     by at most ``stationary_tolerance`` (relative), after at least
     ``min_layers``; ``max_layers`` caps the rain (None: 4 L layers).
-    ``insert_margin``: a falling grain is inserted when its bottom is within
-    this distance (plus its fall during one ``insert_interval``) of the heap top.
+    ``insert_margin``: a falling grain is inserted when its bottom comes within
+    this distance of the heap top; the simulation runs from event to event
+    (a release, a grain coming within reach) in slices of at most
+    ``insert_interval``, so that the heap top it is judged against stays fresh.
     """
 
     grains_per_layer: int | None = None
@@ -48,7 +50,7 @@ class DepositionProtocol:
     min_layers: int = 20
     max_layers: int | None = None
     insert_margin: float = 2.0
-    insert_interval: float = 0.05
+    insert_interval: float = 0.25
     simulate_free_fall: bool = False
     equilibrium: EquilibriumCriteria = field(default_factory=EquilibriumCriteria)
 
@@ -126,6 +128,7 @@ def deposit(length: float, seed: int, params: Params | None = None, protocol: De
                      name=f"deposit L={length:g} seed={seed} pile={pile_id}", capacity=4 * per_layer)
 
     pending = _Pending()
+    skipped = [0.0]  # grain-steps of free fall not simulated
     counts: list[int] = []
     layers = 0
     raining = True
@@ -147,8 +150,12 @@ def deposit(length: float, seed: int, params: Params | None = None, protocol: De
             if progress and layers % 10 == 0:
                 progress(layers, sim)
             continue
-        _insert_due(sim, pending, g, protocol)
-        sim.run(protocol.insert_interval)
+        _insert_due(sim, pending, g, protocol, skipped)
+        horizon = sim.time + protocol.insert_interval
+        if raining:
+            horizon = min(horizon, layers * interval)
+        horizon = min(horizon, _next_due(sim, pending, g, protocol))
+        sim.run(max(horizon - sim.time, sim.dt))
     rain_steps, rain_time = sim.steps_done, sim.time
     reached, figures = relax(sim, protocol.equilibrium)
     if not reached:
@@ -161,7 +168,8 @@ def deposit(length: float, seed: int, params: Params | None = None, protocol: De
         "heap_counts": counts, "rain_steps": int(rain_steps), "rain_time": float(rain_time),
         "steps": int(sim.steps_done), "time": float(sim.time), "dt": float(sim.dt),
         "wall_s": time.perf_counter() - wall0, "equilibrium": bool(reached), "equilibrium_figures": figures,
-        "left_over_sides": sim.left_over_sides, "n": sim.n,
+        "left_over_sides": sim.left_over_sides, "n": sim.n, "free_fall_steps_skipped": float(skipped[0]),
+        "grain_steps": sim.grain_steps,
     }
     return Pile.from_simulation(sim, meta)
 
@@ -216,20 +224,27 @@ def _top_of_everything(sim: Simulation, pending: _Pending, g: float) -> float:
     return top
 
 
-def _insert_due(sim: Simulation, pending: _Pending, g: float, protocol: DepositionProtocol) -> None:
-    """Insert the released grains that will come within reach of the heap during the next slice."""
+def _reach_times(sim: Simulation, pending: _Pending, g: float, protocol: DepositionProtocol) -> np.ndarray:
+    """When each pending grain's bottom comes within ``insert_margin`` of the heap top (exact free fall)."""
+    if protocol.simulate_free_fall:
+        return pending.t.copy()
+    drop = pending.h - 0.5 * pending.d - (_heap_top(sim) + protocol.insert_margin)
+    return pending.t + np.sqrt(2.0 * np.maximum(drop, 0.0) / g)
+
+
+def _next_due(sim: Simulation, pending: _Pending, g: float, protocol: DepositionProtocol) -> float:
+    return float(np.min(_reach_times(sim, pending, g, protocol))) if pending.size else np.inf
+
+
+def _insert_due(sim: Simulation, pending: _Pending, g: float, protocol: DepositionProtocol, skipped: list) -> None:
+    """Insert the released grains that have come within reach of the heap, at their exact free-fall state."""
     if pending.size == 0:
         return
-    released = pending.t <= sim.time + 1e-12
-    tau = sim.time - pending.t
-    y, vy = pending.h - 0.5 * g * tau * tau, -g * tau  # exact free fall since release
-    if protocol.simulate_free_fall:
-        due = released
-    else:
-        slice_ = protocol.insert_interval
-        reach = _heap_top(sim) + protocol.insert_margin + np.abs(vy) * slice_ + 0.5 * g * slice_ * slice_
-        due = released & (y - 0.5 * pending.d <= reach)
+    now = sim.time + 1e-12
+    due = (pending.t <= now) & (_reach_times(sim, pending, g, protocol) <= now)
     if np.any(due):
-        y, vy = y[due], vy[due]
+        tau = sim.time - pending.t[due]
+        y, vy = pending.h[due] - 0.5 * g * tau * tau, -g * tau
+        skipped[0] += float(np.sum(tau)) / sim.dt
         x, d = pending.take(due)
         sim.add_grains(np.column_stack((x, y)), d, np.column_stack((np.zeros(y.size), vy)))

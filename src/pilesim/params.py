@@ -22,7 +22,8 @@ class Params:
 
     Numerics: ``dt`` (None: ``dt_safety`` times the stability bound of the
     stiffest mode), ``skin`` of the Verlet list (in d), ``max_overlap`` (an
-    overlap beyond this fraction of the smaller diameter stops the run with
+    overlap beyond this fraction of the larger diameter of the pair (on the
+    floor: of the mobile grain, so both paths agree) stops the run with
     StabilityError; grains raining from y = L = 125 reach about 0.17 on
     impact, hence 0.25), ``removal_depth`` (a grain whose centre falls below
     y = -removal_depth has left the system).

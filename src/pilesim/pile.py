@@ -188,6 +188,8 @@ def restore(pile: Pile, params=None, floor=None, *, name: str | None = None):
         floor=floor,
         name=name or f"pile L={pile.length:g} id={pile.pile_id}",
     )
+    if not params.friction:
+        return sim  # without friction the springs are meaningless: none are loaded
     pc, fc = pile.pair_contacts(), pile.floor_contacts()
     present = floor.present()
     keep = present[fc["j"].to_numpy(np.int64)] == 1 if len(fc) else np.zeros(0, dtype=bool)

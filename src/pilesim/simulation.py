@@ -65,11 +65,12 @@ class Simulation:
                 f"{self.stability_bound:.6g} of the stiffest mode ({self._describe()})"
             )
         self._gamma_coef = p.damping_ratio * 2.0 * math.sqrt(p.kn)
+        self._friction = p.friction  # False: no tangential work at all (verification may force it on)
 
         cap = max(capacity or 0, n, 8)
         self._alloc_grains(cap)
         self._alloc_neighbours(cap, neighbour_capacity)
-        self.state = np.zeros(8, dtype=np.int64)
+        self.state = np.zeros(9, dtype=np.int64)
         self._info_i = np.zeros(4, dtype=np.int64)
         self._info_f = np.zeros(3, dtype=np.float64)
         self._scratch = np.zeros(FLOOR_WINDOW)
@@ -201,7 +202,7 @@ class Simulation:
             self._fx, self._fy, self._tq,
             self._nbr, self._spring, self._gamma, self._count,
             *self._floor_args, self._window_start, self._window_spring, self._scratch,
-            p.kn, p.kt, p.mu, self._gamma_coef, p.clip_tensile, p.friction, p.gravity, spring_dt, p.max_overlap,
+            p.kn, p.kt, p.mu, self._gamma_coef, p.clip_tensile, self._friction, p.gravity, spring_dt, p.max_overlap,
             self._info_i, self._info_f,
         )
         if status != 0:
@@ -251,7 +252,7 @@ class Simulation:
                 self._cell_head, self._cell_next, self._new_index,
                 *self._floor_args, self._half_length,
                 self._window_start, self._window_spring, self._scratch,
-                p.kn, p.kt, p.mu, self._gamma_coef, p.clip_tensile, p.friction, p.gravity,
+                p.kn, p.kt, p.mu, self._gamma_coef, p.clip_tensile, self._friction, p.gravity,
                 p.skin, p.max_overlap, self._removal_y,
             )
             done = int(self.state[_integrate.S_STEPS])
@@ -353,6 +354,11 @@ class Simulation:
     @property
     def left_over_sides(self) -> int:
         return int(self.state[_integrate.S_SIDES])
+
+    @property
+    def grain_steps(self) -> int:
+        """Grain-steps integrated so far: the work this scene has cost."""
+        return int(self.state[_integrate.S_GRAIN_STEPS])
 
     @property
     def rebuilds(self) -> int:

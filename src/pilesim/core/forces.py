@@ -73,7 +73,7 @@ def compute_forces(
                 continue
             r = math.sqrt(r2)
             overlap = rsum - r
-            if overlap > max_overlap * min(di, dj) or r == 0.0:
+            if overlap > max_overlap * max(di, dj) or r == 0.0:
                 info_i[I_BAD_I] = i
                 info_i[I_BAD_J] = j
                 info_f[F_BAD_OVERLAP] = overlap

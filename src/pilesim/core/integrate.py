@@ -30,6 +30,7 @@ S_REBUILDS = 4  # list rebuilds so far
 S_STEPS = 5  # steps completed by the last call
 S_OVERFLOW = 6  # grain whose neighbour row overflowed
 S_BAD = 7  # grain that became non-finite
+S_GRAIN_STEPS = 8  # grain-steps integrated so far (the work done)
 
 _HUGE = 1.0e12
 
@@ -155,4 +156,5 @@ def advance(
             vy[i] += fy[i] * inv_m[i] * half
             om[i] += tq[i] * inv_i[i] * half
         state[S_STEPS] = step + 1
+        state[S_GRAIN_STEPS] += n
     return OK
