@@ -35,3 +35,14 @@ statistics:
 figures:
   fig1: {length: 75, widths: [2.2, 4.2, 5.2], pile: 0}
   fig2: {length: 75, widths: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}
+
+# snakemake --cores 2 verification
+verification:
+  length: 25
+  piles: 8
+  widths: [1.5, 2.0, 3.0]   # below, near and above the transition at L = 25
+  stiff_kn: [1.0e+3, 1.0e+4, 1.0e+5, 1.0e+6]
+  kt_over_kn: [0.75, 1.0]
+  leaves_out_steps: 20000
+  free_fall_length: 25
+  seeds: 4

@@ -88,6 +88,19 @@ properties:
         type: [number, "null"]
         exclusiveMinimum: 0
         default: 1.5
+  verification:
+    description: the verification target (snakemake verification)
+    type: object
+    additionalProperties: false
+    properties:
+      length: {type: number, exclusiveMinimum: 0, description: L of the statistical-accuracy study}
+      piles: {type: integer, minimum: 2}
+      widths: {type: array, items: {type: number, minimum: 0}, description: below, near and above the transition}
+      stiff_kn: {type: array, items: {type: number, exclusiveMinimum: 0}}
+      kt_over_kn: {type: array, items: {type: number, minimum: 0}}
+      leaves_out_steps: {type: integer, minimum: 100}
+      free_fall_length: {type: number, exclusiveMinimum: 0}
+      seeds: {type: integer, minimum: 2}
   figures:
     type: object
     additionalProperties: false

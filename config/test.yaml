@@ -11,3 +11,12 @@ statistics: {bootstrap: 200, confidence: 0.95, peak: gaussian}
 figures:
   fig1: {length: 15, widths: [1.0, 3.0], pile: 0}
   fig2: {length: 15}
+verification:
+  length: 10
+  piles: 3
+  widths: [1.0, 2.0, 4.0]
+  stiff_kn: [1.0e+3, 1.0e+5]
+  kt_over_kn: [1.0]
+  leaves_out_steps: 2000
+  free_fall_length: 10
+  seeds: 2

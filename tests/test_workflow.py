@@ -113,6 +113,18 @@ def test_bad_config_stops_before_any_job_naming_the_key(project):
         assert "deposit_chunk" not in proc.stdout
 
 
+def test_verification_target_writes_its_tables_and_figures(project):
+    snakemake(project, "--cores", "2", "verification", "--configfile", "config/test.yaml")
+    out = project / "results" / "verification"
+    for name in ("work_precision", "statistical_accuracy", "critical_width_vs_piles", "stability", "extreme_cases",
+                 "leaves_out"):
+        assert (out / f"{name}.csv").stat().st_size > 100
+    for name in ("work_precision", "statistical_accuracy", "critical_width_vs_piles"):
+        assert (project / "figures" / "verification" / f"{name}.pdf").exists()
+    extreme = (out / "extreme_cases.csv").read_text().splitlines()
+    assert len(extreme) == 14 and all(line.rstrip().endswith("True") for line in extreme[1:])
+
+
 def test_report_has_the_figures_the_summary_and_the_configuration(project):
     snakemake(project, "--configfile", "config/test.yaml", "--report", "report.html")
     html = (project / "report.html").read_text(errors="replace")

@@ -201,3 +201,41 @@ def summary(bank_tables: Sequence[str], peak_table: str, critical_json: str, out
         Path(tmp).write_text("\n".join(lines) + "\n")
 
     atomic_write(out_md, write)
+
+
+def verification(rule: str, inputs: dict, params: dict, out: str) -> None:
+    """The verification tables, one per rule."""
+    from . import verification as v
+    from .bench import fixture_path
+    from .pile import Pile
+
+    if rule == "verification_work_precision":
+        table = v.work_precision()
+    elif rule == "verification_statistical_accuracy":
+        table = v.statistical_accuracy(float(params["length"]), int(params["piles"]), params["widths"],
+                                       int(params["seed"]))
+    elif rule == "verification_critical_width_vs_piles":
+        d = pd.concat([pd.read_parquet(p) for p in inputs["discharges"]], ignore_index=True)
+        b = pd.concat([pd.read_parquet(p) for p in inputs["banks"]], ignore_index=True)
+        table = v.critical_width_vs_piles(d, b, model=params["model"], window=params["window"],
+                                          seed=int(params["seed"]))
+    elif rule == "verification_stability":
+        table = v.stability(params["kns"], params["ratios"])
+    elif rule == "verification_extreme_cases":
+        table = v.extreme_cases()
+    elif rule == "verification_leaves_out":
+        table = v.leaves_out(Pile.read_parquet(fixture_path()), steps=int(params["steps"]),
+                             length_free_fall=float(params["free_fall_length"]), seeds=int(params["seeds"]))
+    else:
+        raise ValueError(f"no verification table for rule {rule!r}")
+    log.info("%s: %d rows\n%s", rule, len(table), table.to_string())
+    atomic_write(out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
+
+
+def verification_figures(work_precision: str, statistical: str, piles: str, outputs: Sequence[str]) -> None:
+    from .plots import verification as vp
+
+    by_name = {Path(o).stem: [p for p in outputs if Path(p).stem == Path(o).stem] for o in outputs}
+    vp.work_precision(pd.read_csv(work_precision), by_name["work_precision"])
+    vp.statistical_accuracy(pd.read_csv(statistical), by_name["statistical_accuracy"])
+    vp.critical_width_vs_piles(pd.read_csv(piles), by_name["critical_width_vs_piles"])

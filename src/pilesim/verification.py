@@ -45,7 +45,7 @@ def collision(params: Params, v0: float = 1.0) -> tuple[float, float, float]:
                      velocities=[[0.5 * v0, 0.0], [-0.5 * v0, 0.0]], params=params, name="collision")
     steps_in = 0
     started = False
-    for _ in range(10_000_000):
+    for _ in range(int(20.0 / sim.dt)):
         sim.step(1)
         if sim.contact_count:
             started, steps_in = True, steps_in + 1
@@ -61,11 +61,12 @@ def rolling(params: Params, v0: float = 0.2) -> tuple[float, float]:
     sim = Simulation([[0.0, 0.5477]], [1.0], params=params, floor=Floor(20.0), name="rolling")
     sim.run(5.0)
     sim._vx[0], sim._om[0] = v0, 0.0
-    for _ in range(10_000_000):
+    # sliding ends after v0 / (3 mu g) = 0.074: give up (NaN) after 3 time units
+    for _ in range(int(3.0 / sim.dt)):
         sim.step(1)
         if sim.velocities[0, 0] + 0.5 * sim.spins[0] <= 1e-3 * v0:
-            break
-    return sim.velocities[0, 0] / v0, time.perf_counter() - t0
+            return sim.velocities[0, 0] / v0, time.perf_counter() - t0
+    return float("nan"), time.perf_counter() - t0
 
 
 def _gas():
@@ -216,24 +217,53 @@ def critical_width_vs_piles(discharges: pd.DataFrame, banks: pd.DataFrame, fract
 
 
 # ----------------------------------------------------------------- stability
-def measured_bound(params: Params, scene: str, lo_frac: float = 0.5, hi_frac: float = 1.6, iterations: int = 12) -> float:
-    """Largest dt (bisection) at which the scene stays bounded; the explicit-dt refusal is bypassed."""
+def mechanical_energy(sim) -> float:
+    """Kinetic + gravitational + normal and tangential spring energy of a scene on the floor."""
+    p = sim.params
+    x, d, m = sim.positions, sim.diameters, sim.masses
+    c = sim.contacts()
+    e = sim.kinetic_energy() + p.gravity * float(np.sum(m * x[:, 1]))
+    i, j = c["pair_i"], c["pair_j"]
+    overlap = 0.5 * (d[i] + d[j]) - np.sqrt(np.sum((x[i] - x[j]) ** 2, axis=1))
+    e += 0.5 * p.kn * float(np.sum(overlap**2))
+    if sim.floor is not None and c["floor_i"].size:
+        fi = c["floor_i"]
+        sx = sim.floor.site_x()[c["floor_site"]]
+        r = np.sqrt((x[fi, 0] - sx) ** 2 + x[fi, 1] ** 2)
+        e += 0.5 * p.kn * float(np.sum((0.5 * d[fi] + 0.5 * sim.floor.grain_diameter - r) ** 2))
+    if p.kt > 0:
+        e += 0.5 / p.kt * float(np.sum(c["pair_spring"] ** 2) + np.sum(c["floor_spring"] ** 2))
+    return e
+
+
+STABILITY_SCENES = {
+    # one light grain dropped into a groove of the floor lattice
+    "groove": ([[0.05, 0.53]], [0.95]),
+    # a 3-2-1 pyramid of light grains: pairs and floor contacts at once
+    "heap": ([[-0.96, 0.53], [0.0, 0.53], [0.96, 0.53], [-0.48, 1.36], [0.48, 1.36], [0.0, 2.19]], [0.95] * 6),
+}
+
+
+def measured_bound(params: Params, scene: str, lo_frac: float = 0.5, hi_frac: float = 3.0, iterations: int = 12) -> float:
+    """Largest dt (bisection) at which the scene's mechanical energy does not grow; the explicit-dt refusal is bypassed.
+
+    Near the bound the growth per step is small, so the energy after 10 000
+    steps is compared with that after 2 000 (it is conserved or decays when stable)."""
     derived = params.stability_bound()
+    positions, diameters = STABILITY_SCENES[scene]
 
     def stable(dt: float) -> bool:
-        p = params.replace(dt=derived * 0.5)  # build with a legal dt, then set the trial one
-        if scene == "pair":
-            sim = Simulation([[-0.45, 0.0], [0.45, 0.0]], [0.95, 0.95], velocities=[[0.3, 0.0], [-0.3, 0.0]],
-                             spins=[1.0, 0.0], params=p.replace(gravity=0.0))
-        else:
-            sim = Simulation([[0.05, 0.53]], [0.95], params=p, floor=Floor(5.0))
-        sim.dt = dt
-        e0 = sim.kinetic_energy() + 1.0
+        sim = Simulation(positions, diameters, params=params.replace(dt=derived * 0.5), floor=Floor(6.0))
+        sim.dt = dt  # built with a legal step, then run at the trial one
         try:
-            sim.step(3000)
+            sim.step(2000)
+            early = mechanical_energy(sim)
+            sim.step(8000)
         except StabilityError:
             return False
-        return bool(np.all(np.isfinite(sim.positions)) and sim.kinetic_energy() < 100 * e0)
+        late = mechanical_energy(sim)
+        # energies are measured from the floor (y = 0): positive and O(1)
+        return bool(np.isfinite(late) and late <= early + 1e-3 * abs(early) + 1e-9)
 
     lo, hi = derived * lo_frac, derived * hi_frac
     if not stable(lo):
@@ -256,7 +286,7 @@ def stability(kns=(1e3, 1e4, 1e5, 1e6), ratios=(0.75, 1.0)) -> pd.DataFrame:
             e_exact = math.exp(-math.pi * zeta / math.sqrt(1 - zeta**2))
             pile_ok, pile_n, msg = True, 0, ""
             try:
-                pile = deposit(8.0, 1, p, DepositionProtocol(min_layers=5, max_layers=10,
+                pile = deposit(15.0, 1, p, DepositionProtocol(min_layers=5, max_layers=10,
                                                              equilibrium=EquilibriumCriteria(max_time=300.0)))
                 pile_n = pile.n
                 pile_ok = bool(np.all(np.isfinite(pile.grains.to_numpy())))
@@ -269,7 +299,7 @@ def stability(kns=(1e3, 1e4, 1e5, 1e6), ratios=(0.75, 1.0)) -> pd.DataFrame:
                 refused = True
             rows.append({
                 "kn": kn, "kt_over_kn": ratio, "dt_auto": p.time_step(), "bound_derived": derived,
-                "bound_measured_pair": measured_bound(p, "pair"), "bound_measured_groove": measured_bound(p, "groove"),
+                "bound_measured_groove": measured_bound(p, "groove"), "bound_measured_heap": measured_bound(p, "heap"),
                 "collision_restitution_error": abs(e - e_exact) / e_exact,
                 "pile_grains": pile_n, "pile_stable": pile_ok, "above_bound_refused": refused, "note": msg,
             })

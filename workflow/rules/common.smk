@@ -19,6 +19,7 @@ DEPOSITION = config.get("deposition", {})
 DISCHARGE = config.get("discharge", {})
 STATS = config.get("statistics", {})
 FIGS = config.get("figures", {})
+VERIFY = config.get("verification", {})
 ENV = "../envs/pilesim.yaml"
 KERNELS = "results/kernels.json"
 KERNEL_HASH = kernel_hash()

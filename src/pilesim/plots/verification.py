@@ -1,0 +1,83 @@
+"""Verification figures, drawn from the tables of :mod:`pilesim.verification`."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from .figures import COLUMN_WIDTH, STYLE, save  # noqa: E402
+
+
+def work_precision(table: pd.DataFrame, outputs) -> None:
+    """Error against the analytic answer vs the wall time it cost, log-log, one curve per knob and observable."""
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(1, 2, figsize=(2 * COLUMN_WIDTH, 2.6))
+        dt = table[table["knob"] == "dt"]
+        for obs, g in dt.groupby("observable"):
+            g = g.dropna(subset=["error", "wall_s"]).sort_values("wall_s")
+            axes[0].loglog(g["wall_s"], g["error"], "o-", label=obs.replace("_", " "))
+            for _, r in g.iterrows():
+                axes[0].annotate(f"$t_c$/{1 / r['dt_over_tc']:.0f}", (r["wall_s"], r["error"]), fontsize=5,
+                                 textcoords="offset points", xytext=(2, 2))
+        axes[0].set_xlabel("wall time (s)")
+        axes[0].set_ylabel("relative error vs analytic")
+        axes[0].set_title(r"knob: $\Delta t$ ($t_c/5 \ldots t_c/100$)", fontsize=8)
+        axes[0].legend(frameon=False)
+        sk = table[table["knob"] == "skin"].sort_values("value")
+        axes[1].plot(sk["value"], sk["wall_s"] / sk["wall_s"].min(), "o-", color="k", label="wall time (relative)")
+        ax2 = axes[1].twinx()
+        ax2.plot(sk["value"], sk["error"], "s--", color="tab:red", label="energy error")
+        ax2.set_ylabel("gas energy error", color="tab:red")
+        axes[1].set_xlabel(r"Verlet skin ($\bar d$)")
+        axes[1].set_ylabel("wall time / best")
+        axes[1].set_title("knob: skin (cost only; the error does not move)", fontsize=8)
+        save(fig, outputs)
+
+
+def statistical_accuracy(table: pd.DataFrame, outputs) -> None:
+    """N and <h>/L with 95 % CIs for each setting, against CPU; the finest dt is the reference band."""
+    with plt.rc_context(STYLE):
+        observables = [("N", np.nan)] + [("h_over_L", w) for w in sorted(table["w"].dropna().unique())]
+        fig, axes = plt.subplots(1, len(observables), figsize=(2 * COLUMN_WIDTH, 2.4))
+        ref_knob = table[table["knob"] == "dt_safety"]
+        ref_value = ref_knob["value"].min()
+        for ax, (obs, w) in zip(np.atleast_1d(axes), observables):
+            sel = table[(table["observable"] == obs) & ((table["w"] == w) if np.isfinite(w) else table["w"].isna())]
+            ref = sel[(sel["knob"] == "dt_safety") & (sel["value"] == ref_value)]
+            if len(ref):
+                ax.axhspan(ref["lo"].iloc[0], ref["hi"].iloc[0], color="0.85", label=f"reference dt_safety={ref_value:g}")
+            for knob, marker in (("dt_safety", "o"), ("discharge_thresholds", "s")):
+                k = sel[sel["knob"] == knob]
+                ax.errorbar(k["cpu_s"], k["mean"], yerr=[k["mean"] - k["lo"], k["hi"] - k["mean"]], fmt=marker,
+                            capsize=2, label=knob.replace("_", " "))
+                for _, r in k.iterrows():
+                    ax.annotate(f"{r['value']:g}", (r["cpu_s"], r["mean"]), fontsize=5, textcoords="offset points",
+                                xytext=(3, 3))
+            ax.set_xscale("log")
+            ax.set_xlabel("CPU (s)")
+            ax.set_title("N" if obs == "N" else rf"$\langle h\rangle/L$, w = {w:g}", fontsize=8)
+        np.atleast_1d(axes)[0].legend(frameon=False, fontsize=5)
+        save(fig, outputs)
+
+
+def critical_width_vs_piles(table: pd.DataFrame, outputs) -> None:
+    """Bootstrap error of w_c(L) and w_c(inf) against the piles (and CPU) behind them."""
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, 2.6))
+        for length, g in table[table["quantity"] == "w_c(L)"].groupby("L"):
+            g = g.dropna(subset=["bootstrap_se"])
+            ax.loglog(g["piles"], g["bootstrap_se"], "o-", label=f"$w_c$(L = {length:g})")
+        inf = table[table["quantity"] == "w_c(inf)"].dropna(subset=["bootstrap_se"])
+        if len(inf):
+            piles = table[table["quantity"] == "w_c(L)"].groupby("fraction")["piles"].max()
+            ax.loglog(piles.loc[inf["fraction"]].to_numpy(), inf["bootstrap_se"], "s-k", label=r"$w_c(\infty)$")
+            x = piles.to_numpy(float)
+            ax.loglog(x, inf["bootstrap_se"].iloc[-1] * np.sqrt(x.max() / x), ":", color="0.5", label=r"$\propto n^{-1/2}$")
+        ax.set_xlabel("piles per L")
+        ax.set_ylabel("bootstrap standard error")
+        ax.legend(frameon=False)
+        save(fig, outputs)

@@ -1,0 +1,71 @@
+"""The verification tables check what they claim (small sizes; the workflow runs them in full)."""
+
+import numpy as np
+import pytest
+
+from pilesim import Params
+from pilesim import verification as v
+from pilesim.bench import fixture_path
+from pilesim.pile import Pile
+
+
+def test_every_extreme_case_meets_its_expectation():
+    table = v.extreme_cases(length=12.0)
+    failed = table[~table["pass"]]
+    assert failed.empty, failed.to_string()
+    assert len(table) == 13
+
+
+@pytest.mark.parametrize("zeta", [0.5, 1.0])
+def test_derived_bound_is_safe_and_tight_for_the_groove(zeta):
+    p = Params(damping_ratio=zeta)
+    derived = p.stability_bound()
+    measured = v.measured_bound(p, "groove")
+    # the groove is the mode the bound is derived from: it must hold, and not be loose by much
+    assert derived <= measured <= 1.1 * derived
+    assert v.measured_bound(p, "heap") >= derived
+
+
+def test_work_precision_errors_fall_with_dt():
+    t = v.work_precision(fractions=(1 / 10, 1 / 100), skins=(0.3,))
+    for obs in ("restitution", "gas_energy"):
+        e = t[(t["knob"] == "dt") & (t["observable"] == obs)].sort_values("dt_over_tc")["error"].to_numpy()
+        assert e[0] < e[1]  # finer step (smaller dt_over_tc) first: smaller error
+
+
+@pytest.fixture(scope="module")
+def leaves_out_table():
+    return v.leaves_out(Pile.read_parquet(fixture_path()), steps=3000, length_free_fall=10.0, seeds=2)
+
+
+def test_skipping_work_changes_no_result(leaves_out_table):
+    t = leaves_out_table.set_index("work_skipped")
+    assert t["agrees"].all(), t.to_string()
+    # the tangential skips are exact: bit-identical trajectories
+    assert t.loc["tangential springs when mu = 0", "agrees"] and t.loc["tangential springs when kt = 0", "agrees"]
+
+
+def test_lattice_floor_and_equilibrium_stop_save_time(leaves_out_table):
+    t = leaves_out_table.set_index("work_skipped")
+    lattice = [k for k in t.index if k.startswith("floor by lattice")][0]
+    # measured ~40 % and ~60 % on this machine; only the sign is asserted (timings are noisy)
+    assert t.loc[lattice, "saving"] > 0
+    assert t.loc["stop at equilibrium", "saving"] > 0
+
+
+def test_critical_width_error_shrinks_with_piles():
+    rng = np.random.default_rng(0)
+    import pandas as pd
+
+    rows = []
+    for length, wc in ((20.0, 3.0), (40.0, 4.0)):
+        for pile in range(80):
+            for w in np.arange(1.0, 6.01, 0.25):
+                p_clog = 1.0 / (1.0 + np.exp((w - wc) / 0.5))
+                h = rng.normal(0.2, 0.02) if rng.random() < p_clog else 0.0
+                rows.append({"L": length, "w": w, "pile_id": pile, "centre_height_over_L": h, "wall_s": 0.1})
+    d = pd.DataFrame(rows)
+    banks = pd.DataFrame([{"L": L, "pile_id": k, "wall_s": 1.0} for L in (20.0, 40.0) for k in range(80)])
+    t = v.critical_width_vs_piles(d, banks, fractions=(0.25, 1.0), replicates=100)
+    se = t[t["quantity"] == "w_c(L)"].pivot(index="L", columns="fraction", values="bootstrap_se")
+    assert (se[1.0] < se[0.25]).all()

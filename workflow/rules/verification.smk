@@ -1,0 +1,148 @@
+# Verification (snakemake --cores 2 verification): error against run time,
+# stability on stiff and extreme cases, and what each scene leaves out.
+
+
+rule verification_work_precision:
+    input:
+        kernels=KERNELS,
+    output:
+        report("results/verification/work_precision.csv", category="Verification"),
+    log:
+        "logs/verification/work_precision.log",
+    benchmark:
+        "benchmarks/verification/work_precision.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/verification.py"
+
+
+rule verification_statistical_accuracy:
+    input:
+        kernels=KERNELS,
+    output:
+        report("results/verification/statistical_accuracy.csv", category="Verification"),
+    log:
+        "logs/verification/statistical_accuracy.log",
+    benchmark:
+        "benchmarks/verification/statistical_accuracy.tsv"
+    conda:
+        ENV
+    params:
+        length=VERIFY.get("length", 25),
+        piles=VERIFY.get("piles", 8),
+        widths=VERIFY.get("widths", [1.5, 2.5, 4.0]),
+        seed=config["seed"],
+    script:
+        "../scripts/verification.py"
+
+
+rule verification_critical_width_vs_piles:
+    input:
+        discharges=expand("results/L{L}/discharges.parquet", L=LENGTHS),
+        banks=expand("results/L{L}/bank.parquet", L=LENGTHS),
+    output:
+        report(
+            "results/verification/critical_width_vs_piles.csv", category="Verification"
+        ),
+    log:
+        "logs/verification/critical_width_vs_piles.log",
+    benchmark:
+        "benchmarks/verification/critical_width_vs_piles.tsv"
+    conda:
+        ENV
+    params:
+        model=STATS.get("peak", "gaussian"),
+        window=STATS.get("peak_window", 1.5),
+        seed=config["seed"],
+    script:
+        "../scripts/verification.py"
+
+
+rule verification_stability:
+    input:
+        kernels=KERNELS,
+    output:
+        report("results/verification/stability.csv", category="Verification"),
+    log:
+        "logs/verification/stability.log",
+    benchmark:
+        "benchmarks/verification/stability.tsv"
+    conda:
+        ENV
+    params:
+        kns=VERIFY.get("stiff_kn", [1e3, 1e4, 1e5, 1e6]),
+        ratios=VERIFY.get("kt_over_kn", [0.75, 1.0]),
+    script:
+        "../scripts/verification.py"
+
+
+rule verification_extreme_cases:
+    input:
+        kernels=KERNELS,
+    output:
+        report("results/verification/extreme_cases.csv", category="Verification"),
+    log:
+        "logs/verification/extreme_cases.log",
+    benchmark:
+        "benchmarks/verification/extreme_cases.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/verification.py"
+
+
+rule verification_leaves_out:
+    input:
+        kernels=KERNELS,
+    output:
+        report("results/verification/leaves_out.csv", category="Verification"),
+    log:
+        "logs/verification/leaves_out.log",
+    benchmark:
+        "benchmarks/verification/leaves_out.tsv"
+    conda:
+        ENV
+    params:
+        steps=VERIFY.get("leaves_out_steps", 20000),
+        free_fall_length=VERIFY.get("free_fall_length", 25),
+        seeds=VERIFY.get("seeds", 4),
+    script:
+        "../scripts/verification.py"
+
+
+rule verification_figures:
+    input:
+        work_precision="results/verification/work_precision.csv",
+        statistical="results/verification/statistical_accuracy.csv",
+        piles="results/verification/critical_width_vs_piles.csv",
+    output:
+        report(
+            expand(
+                "figures/verification/{name}.{ext}",
+                name=[
+                    "work_precision",
+                    "statistical_accuracy",
+                    "critical_width_vs_piles",
+                ],
+                ext=["pdf", "png"],
+            ),
+            caption="../report/verification.rst",
+            category="Verification",
+        ),
+    log:
+        "logs/verification/figures.log",
+    benchmark:
+        "benchmarks/verification/figures.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/verification_figures.py"
+
+
+rule verification:
+    input:
+        rules.verification_figures.output,
+        rules.verification_stability.output,
+        rules.verification_extreme_cases.output,
+        rules.verification_leaves_out.output,
