@@ -132,6 +132,22 @@ def test_report_has_the_figures_the_summary_and_the_configuration(project):
         assert item in html
 
 
+def test_cost_model_predicts_the_paper_scale_from_this_run(project):
+    import json
+
+    proc = subprocess.run(["python", "-m", "pilesim.cost", "--configfile", str(REPO / "config" / "paper.yaml"),
+                           "--results", "results", "--benchmarks", "benchmarks", "--cores", "128"],
+                          cwd=project, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["discharges"] == (10000 * 2 + 5000 * 2 + 1000) * 31
+    assert out["core_hours"] > 0 and out["wall_hours_on_cores"] >= out["core_hours"] / 128
+    assert [p["L"] for p in out["per_length"]] == [25.0, 50.0, 75.0, 100.0, 125.0]
+    # costs grow with L (calibrated on L = 10, 15 here)
+    per = out["per_length"]
+    assert per[-1]["deposit_core_h"] / per[-1]["piles"] > per[0]["deposit_core_h"] / per[0]["piles"]
+
+
 def test_lint_is_clean():
     proc = snakemake(REPO, "--lint", "--configfile", "config/test.yaml", check=False)
     assert proc.returncode == 0, proc.stdout + proc.stderr

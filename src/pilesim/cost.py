@@ -1,0 +1,175 @@
+"""``python -m pilesim.cost``: predicted core-hours, wall time on P cores and data
+volume of any configuration, calibrated on a finished run.
+
+Calibration: the per-pile deposition times (``results/L*/bank.parquet``), the
+per-discharge times (``results/L*/discharges.parquet``) and the job benchmark
+files (``benchmarks/``: whole-job wall time, peak memory) of a run.  Costs are
+fitted as power laws in L (per width for discharges, interpolated between
+widths), the per-job overhead (interpreter start, kernel cache load, I/O) is
+the median of job wall time minus the work inside it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import math
+import os
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from .config import pile_chunks, piles_for, width_grid
+
+
+def _power_law(x, y):
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    good = (x > 0) & (y > 0)
+    if good.sum() >= 2:
+        b, log_a = np.polyfit(np.log(x[good]), np.log(y[good]), 1)
+        return lambda v: math.exp(log_a) * float(v) ** b, float(b)
+    const = float(np.mean(y[good])) if good.any() else 0.0
+    return lambda v: const, 0.0
+
+
+def _benchmarks(directory: Path, pattern: str) -> pd.DataFrame:
+    rows = []
+    for path in glob.glob(str(directory / pattern)):
+        t = pd.read_csv(path, sep="\t")
+        rows.append({"file": os.path.basename(path), "s": float(t["s"].iloc[0]),
+                     "max_rss": float(t["max_rss"].iloc[0]) if "max_rss" in t and str(t["max_rss"].iloc[0]) != "-" else np.nan})
+    return pd.DataFrame(rows)
+
+
+class Calibration:
+    def __init__(self, results: Path, benchmarks: Path):
+        self.results = results
+        self.banks = pd.concat([pd.read_parquet(p) for p in sorted(results.glob("L*/bank.parquet"))], ignore_index=True)
+        self.discharges = pd.concat([pd.read_parquet(p) for p in sorted(results.glob("L*/discharges.parquet"))],
+                                    ignore_index=True)
+        if self.banks.empty or self.discharges.empty:
+            raise SystemExit(f"no finished run under {results} (need L*/bank.parquet and L*/discharges.parquet)")
+        per_l = self.banks.groupby("L")
+        self.deposit_per_pile, self.deposit_exponent = _power_law(per_l["wall_s"].mean().index, per_l["wall_s"].mean())
+        self.grains, self.grains_exponent = _power_law(per_l["N"].mean().index, per_l["N"].mean())
+        self.discharge_fits = {}
+        for w, g in self.discharges.groupby("w"):
+            m = g.groupby("L")["wall_s"].mean()
+            self.discharge_fits[float(w)] = _power_law(m.index, m)[0]
+        self.calibration_widths = np.array(sorted(self.discharge_fits))
+        dep = _benchmarks(benchmarks, "deposit/L*_chunk*.tsv")
+        dis = _benchmarks(benchmarks, "discharge/L*_w*_chunk*.tsv")
+        self.overhead = self._overhead(dep, dis)
+        self.peak_rss_mb = {"deposit_chunk": float(dep["max_rss"].max()) if len(dep) else np.nan,
+                            "discharge_chunk": float(dis["max_rss"].max()) if len(dis) else np.nan}
+        bank_bytes = sum(f.stat().st_size for f in results.glob("L*/piles/chunk*.parquet"))
+        self.bank_bytes_per_grain = bank_bytes / max(int(self.banks["N"].sum()), 1)
+        rows = len(self.discharges)
+        table_bytes = sum(f.stat().st_size for f in results.glob("L*/discharges.parquet"))
+        self.result_bytes_per_row = table_bytes / max(rows, 1)
+
+    def _overhead(self, dep: pd.DataFrame, dis: pd.DataFrame) -> float:
+        """Median job wall time not spent in the piles' own work (start-up, cache load, I/O)."""
+        extra = []
+        for _, r in dep.iterrows():
+            m = re.match(r"L([\d.]+)_chunk(\d+)\.tsv", r["file"])
+            if m:
+                b = self.banks[self.banks["L"] == float(m.group(1))]
+                extra.append(r["s"] - b["wall_s"].mean() * self._chunk_piles(m.group(1), m.group(2)))
+        for _, r in dis.iterrows():
+            m = re.match(r"L([\d.]+)_w([\d.]+)_chunk(\d+)\.tsv", r["file"])
+            if m:
+                d = self.discharges[(self.discharges["L"] == float(m.group(1))) & (self.discharges["w"] == float(m.group(2)))]
+                extra.append(r["s"] - d["wall_s"].mean() * self._chunk_piles(m.group(1), m.group(3)))
+        return max(float(np.median(extra)), 0.0) if extra else 2.0
+
+    def _chunk_piles(self, length: str, chunk: str) -> int:
+        """Piles in a bank chunk: its row count (one row per pile)."""
+        import pyarrow.parquet as pq
+
+        path = self.results / f"L{length}" / "piles" / f"chunk{chunk}.parquet"
+        return pq.ParquetFile(path).metadata.num_rows if path.exists() else 0
+
+    def discharge_per_pile(self, length: float, w: float) -> float:
+        ws = self.calibration_widths
+        if w <= ws[0]:
+            return self.discharge_fits[float(ws[0])](length)
+        if w >= ws[-1]:
+            return self.discharge_fits[float(ws[-1])](length)
+        k = int(np.searchsorted(ws, w))
+        lo, hi = ws[k - 1], ws[k]
+        f = (w - lo) / (hi - lo)
+        return (1 - f) * self.discharge_fits[float(lo)](length) + f * self.discharge_fits[float(hi)](length)
+
+
+def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) -> dict:
+    widths = width_grid(config["widths"])
+    size = int(config["chunk_size"])
+    per_length = []
+    core_s = 0.0
+    longest_deposit = 0.0
+    longest_group = 0.0
+    bank_bytes = 0.0
+    rows = 0
+    jobs = 1
+    for length in config["lengths"]:
+        length = float(length)
+        n_piles = piles_for(config, length)
+        chunks = len(pile_chunks(n_piles, size))
+        dep = n_piles * cal.deposit_per_pile(length) + chunks * cal.overhead
+        dis_chunk = [size * cal.discharge_per_pile(length, w) + cal.overhead for w in widths]
+        dis = chunks * sum(dis_chunk)
+        core_s += dep + dis
+        longest_deposit = max(longest_deposit, size * cal.deposit_per_pile(length) + cal.overhead)
+        longest_group = max(longest_group, group_size * max(dis_chunk))
+        grains = cal.grains(length)
+        bank_bytes += n_piles * grains * cal.bank_bytes_per_grain
+        rows += n_piles * len(widths)
+        jobs += chunks * (1 + len(widths))
+        per_length.append({"L": length, "piles": n_piles, "chunks": chunks, "grains_per_pile": grains,
+                           "deposit_core_h": dep / 3600, "discharge_core_h": dis / 3600,
+                           "deposit_chunk_min": (size * cal.deposit_per_pile(length) + cal.overhead) / 60,
+                           "discharge_chunk_min_max": max(dis_chunk) / 60})
+    critical_path = longest_deposit + longest_group
+    return {
+        "core_hours": core_s / 3600,
+        "wall_hours_on_cores": max(core_s / cores, critical_path) / 3600,
+        "cores": cores,
+        "critical_path_hours": critical_path / 3600,
+        "jobs": jobs,
+        "discharges": rows,
+        "bank_GB": bank_bytes / 1e9,
+        "results_GB": rows * cal.result_bytes_per_row / 1e9,
+        "per_length": per_length,
+        "calibration": {"deposit_cost_exponent": cal.deposit_exponent, "grains_exponent": cal.grains_exponent,
+                        "job_overhead_s": cal.overhead, "bank_bytes_per_grain": cal.bank_bytes_per_grain,
+                        "result_bytes_per_row": cal.result_bytes_per_row, "peak_rss_MB": cal.peak_rss_mb,
+                        "lengths": sorted(cal.banks["L"].unique().tolist())},
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m pilesim.cost", description=__doc__.splitlines()[0])
+    ap.add_argument("--configfile", default="config/paper.yaml", help="the configuration to predict")
+    ap.add_argument("--results", default="results", help="results/ of the calibration run")
+    ap.add_argument("--benchmarks", default="benchmarks", help="benchmarks/ of the calibration run")
+    ap.add_argument("--cores", type=int, default=256, help="P: cores available at once")
+    ap.add_argument("--group-size", type=int, default=20, help="discharge chunks per cluster job (profile group-components)")
+    args = ap.parse_args(argv)
+    with open(args.configfile) as fh:
+        config = yaml.safe_load(fh)
+    cal = Calibration(Path(args.results), Path(args.benchmarks))
+    out = predict(config, cal, args.cores, args.group_size)
+    out["configfile"] = args.configfile
+    json.dump(out, sys.stdout, indent=1)
+    sys.stdout.write("\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

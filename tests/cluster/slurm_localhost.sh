@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# A real SLURM on localhost: installs Debian's slurm-wlm and munge, starts munged,
+# slurmctld and slurmd, runs config/test.yaml with --workflow-profile profiles/slurm,
+# checks that the results are identical to a local run, and stops every daemon it
+# started by its PID.  Every wait is time-bounded: a broken cluster fails, never hangs.
+# Usage: bash tests/cluster/slurm_localhost.sh   (as root; ~5 min, most of it job polling)
+set -euo pipefail
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+WORK=$(mktemp -d /tmp/pilesim-slurm.XXXXXX)
+PIDS=()
+say() { printf '[slurm-test] %s\n' "$*"; }
+
+cleanup() {
+  local pid
+  for pid in "${PIDS[@]}"; do kill "$pid" 2>/dev/null || true; done
+  for pid in "${PIDS[@]}"; do
+    timeout 20 tail --pid="$pid" -f /dev/null 2>/dev/null || kill -9 "$pid" 2>/dev/null || true
+  done
+  say "stopped daemons: ${PIDS[*]:-none}"
+}
+trap cleanup EXIT
+
+if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
+  say "installing slurm-wlm and munge"
+  export DEBIAN_FRONTEND=noninteractive
+  timeout 600 apt-get update -qq
+  timeout 1200 apt-get install -y -qq --no-install-recommends slurm-wlm munge >/dev/null
+fi
+
+# munge: a key, its directories, the daemon in the foreground (so that its PID is ours)
+install -d -m 0700 -o munge -g munge /etc/munge /var/lib/munge /var/log/munge
+install -d -m 0755 -o munge -g munge /run/munge
+if [ ! -s /etc/munge/munge.key ]; then
+  dd if=/dev/urandom bs=1 count=1024 of=/etc/munge/munge.key status=none
+  chown munge:munge /etc/munge/munge.key
+  chmod 0400 /etc/munge/munge.key
+fi
+SOCKET="$WORK/munge.socket"
+runuser -u munge -- /usr/sbin/munged --foreground --socket="$SOCKET" --pid-file="$WORK/munged.pid" \
+  --log-file="$WORK/munged.log" --seed-file="$WORK/munge.seed" &
+PIDS+=($!)
+for _ in $(seq 50); do [ -S "$SOCKET" ] && break; sleep 0.2; done
+[ -S "$SOCKET" ] || { say "munged did not start"; cat "$WORK/munged.log" || true; exit 1; }
+
+HOST=$(hostname -s)
+mkdir -p "$WORK/state" "$WORK/spool"
+export SLURM_CONF="$WORK/slurm.conf"
+cat > "$SLURM_CONF" <<CONF
+ClusterName=pilesimci
+SlurmctldHost=$HOST(127.0.0.1)
+SlurmctldPort=16817
+SlurmdPort=16818
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+AuthInfo=socket=$SOCKET
+CredType=cred/munge
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core_Memory
+SchedulerType=sched/backfill
+MinJobAge=300
+ReturnToService=2
+MpiDefault=none
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+StateSaveLocation=$WORK/state
+SlurmdSpoolDir=$WORK/spool
+SlurmctldPidFile=$WORK/slurmctld.pid
+SlurmdPidFile=$WORK/slurmd.pid
+SlurmctldLogFile=$WORK/slurmctld.log
+SlurmdLogFile=$WORK/slurmd.log
+NodeName=$HOST NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=8000 State=UNKNOWN
+PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
+CONF
+
+slurmctld -D -i -f "$SLURM_CONF" &
+PIDS+=($!)
+slurmd -D -f "$SLURM_CONF" &
+PIDS+=($!)
+say "waiting for the node"
+for _ in $(seq 120); do
+  state=$(timeout 5 sinfo -h -o %t 2>/dev/null | head -1 || true)
+  [ "$state" = "idle" ] && break
+  sleep 0.5
+done
+[ "${state:-}" = "idle" ] || { say "node not idle: '${state:-}'"; tail -20 "$WORK/slurmctld.log" "$WORK/slurmd.log" || true; exit 1; }
+say "cluster up: $(sinfo -h -o '%P %D %c %t')"
+
+for side in local slurm; do
+  mkdir -p "$WORK/$side"
+  cp -r "$REPO/Snakefile" "$REPO/workflow" "$REPO/config" "$REPO/profiles" "$WORK/$side/"
+done
+
+say "local run"
+(cd "$WORK/local" && timeout 1200 snakemake --cores 2 --configfile config/test.yaml -q >"$WORK/local.log" 2>&1) ||
+  { say "local run failed"; tail -30 "$WORK/local.log"; exit 1; }
+
+say "SLURM run"
+(cd "$WORK/slurm" && timeout 2400 snakemake --workflow-profile profiles/slurm --configfile config/test.yaml \
+  --jobs 4 --cores 2 --slurm-no-account --slurm-init-seconds-before-status-checks 2 --seconds-between-status-checks 3 \
+  --default-resources slurm_partition=debug runtime=20 mem_mb=1000 cpus_per_task=1 \
+  >"$WORK/slurm.log" 2>&1) || { say "SLURM run failed"; tail -40 "$WORK/slurm.log"; tail -20 "$WORK/slurmctld.log"; exit 1; }
+submitted=$(grep -c "Job .* has been submitted with SLURM jobid" "$WORK/slurm.log" || true)
+say "SLURM jobs submitted: $submitted"
+[ "$submitted" -gt 0 ] || { say "nothing went through SLURM"; exit 1; }
+
+python3 - "$WORK/local" "$WORK/slurm" <<'PY'
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from pilesim.pile import read_bank
+
+local, slurm = map(Path, sys.argv[1:])
+checked = 0
+for path in sorted(local.glob("results/L*/piles/chunk*.parquet")):
+    a, b = read_bank(path), read_bank(slurm / path.relative_to(local))
+    assert len(a) == len(b)
+    for p, q in zip(a, b):
+        assert p.grains.equals(q.grains) and p.contacts.equals(q.contacts), path
+    checked += 1
+for path in sorted(local.glob("results/L*/discharges.parquet")):
+    a = pd.read_parquet(path).drop(columns="wall_s")
+    b = pd.read_parquet(slurm / path.relative_to(local)).drop(columns="wall_s")
+    pd.testing.assert_frame_equal(a, b)
+    checked += 1
+for name in ("results/summary.csv", "results/statistics/critical_width.json", "figures/fig4.pdf"):
+    assert (local / name).read_bytes() == (slurm / name).read_bytes(), name
+    checked += 1
+print(f"[slurm-test] identical to the local run: {checked} files compared")
+PY
+say "OK"
