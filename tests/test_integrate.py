@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from pilesim import Floor, Params, Simulation, StabilityError
+from pilesim.verification import elastic_gas, gas_energy
 
 
 def test_free_fall_is_the_exact_parabola():
@@ -19,37 +20,19 @@ def test_free_fall_is_the_exact_parabola():
     assert sim.spins[0] == 0.7  # no torque in free flight
 
 
-def _gas():
-    rng = np.random.default_rng(3)
-    pos = np.array([[i * 1.15, j * 1.15] for i in range(6) for j in range(6)], float) + rng.uniform(-0.05, 0.05, (36, 2))
-    d = rng.uniform(0.95, 1.05, 36)
-    v = rng.normal(0, 1, (36, 2))
-    v -= v.mean(0)
-    v += -(pos - pos.mean(0)) * 0.3  # converge, so that many collisions happen
-    return pos, d, v
-
-
-def _energy(sim, kn):
-    x, d = sim.positions, sim.diameters
-    r = np.sqrt(((x[:, None, :] - x[None, :, :]) ** 2).sum(-1))
-    overlap = np.clip(0.5 * (d[:, None] + d[None, :]) - r, 0, None)
-    np.fill_diagonal(overlap, 0.0)
-    return sim.kinetic_energy() + 0.25 * kn * (overlap**2).sum()  # each pair counted twice
-
-
 def test_elastic_frictionless_gas_conserves_energy_to_second_order():
-    pos, d, v = _gas()
+    pos, d, v = elastic_gas()
     t_c = math.pi * math.sqrt(0.5 * (0.95 / 1.05) ** 2 / 1000.0)
     fractions = np.array([1 / 10, 1 / 20, 1 / 40, 1 / 80])
     errors = []
     for frac in fractions:
         p = Params(damping_ratio=0.0, mu=0.0, kt=0.0, gravity=0.0, dt=t_c * frac)
         sim = Simulation(pos, d, v, params=p)
-        e0 = _energy(sim, p.kn)
+        e0 = gas_energy(sim, p.kn)
         worst = 0.0
         for _ in range(int(3.0 / p.dt)):
             sim.step(1)
-            worst = max(worst, abs(_energy(sim, p.kn) - e0) / e0)
+            worst = max(worst, abs(gas_energy(sim, p.kn) - e0) / e0)
         errors.append(worst)
     slope = np.polyfit(np.log(fractions), np.log(errors), 1)[0]
     # the energy envelope of a symplectic second-order scheme scales as dt^2

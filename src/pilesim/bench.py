@@ -20,7 +20,6 @@ import sys
 import time
 from importlib import resources
 
-import numpy as np
 from numba import njit
 
 from .core.forces import compute_forces

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .equilibrium import EquilibriumCriteria, equilibrium_figures, relax
+from .equilibrium import EquilibriumCriteria, protocol_from_dict, relax
 from .params import Floor, Params
 from .pile import Pile
 from .simulation import Simulation
@@ -73,10 +73,7 @@ class DepositionProtocol:
 
     @classmethod
     def from_dict(cls, values: dict) -> "DepositionProtocol":
-        values = dict(values)
-        if isinstance(values.get("equilibrium"), dict):
-            values["equilibrium"] = EquilibriumCriteria(**values["equilibrium"])
-        return cls(**values)
+        return protocol_from_dict(cls, values)
 
 
 def pile_rng(seed: int, length: float, pile_id: int) -> np.random.Generator:

@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 
 from .arch import blocking_arch
-from .equilibrium import EquilibriumCriteria, relax
+from .equilibrium import EquilibriumCriteria, protocol_from_dict, relax
 from .params import Floor, Params
 from .pile import Pile, restore
 
@@ -39,10 +39,7 @@ class DischargeProtocol:
 
     @classmethod
     def from_dict(cls, values: dict) -> "DischargeProtocol":
-        values = dict(values)
-        if isinstance(values.get("equilibrium"), dict):
-            values["equilibrium"] = EquilibriumCriteria(**values["equilibrium"])
-        return cls(**values)
+        return protocol_from_dict(cls, values)
 
 
 @dataclass

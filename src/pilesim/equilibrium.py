@@ -46,6 +46,14 @@ class EquilibriumCriteria:
             raise ValueError("EquilibriumCriteria.check_interval, max_time and confirmations must be > 0")
 
 
+def protocol_from_dict(cls, values: dict):
+    """A protocol dataclass from plain values, its nested ``equilibrium`` criteria included."""
+    values = dict(values)
+    if isinstance(values.get("equilibrium"), dict):
+        values["equilibrium"] = EquilibriumCriteria(**values["equilibrium"])
+    return cls(**values)
+
+
 def equilibrium_figures(sim) -> dict[str, float]:
     """The four figures of merit of the current state of a Simulation."""
     n = sim.n

@@ -69,7 +69,8 @@ def rolling(params: Params, v0: float = 0.2) -> tuple[float, float]:
     return float("nan"), time.perf_counter() - t0
 
 
-def _gas():
+def elastic_gas():
+    """36 disks on a loose lattice with random, converging velocities: many collisions, then dispersal."""
     rng = np.random.default_rng(3)
     pos = np.array([[i * 1.15, j * 1.15] for i in range(6) for j in range(6)], float) + rng.uniform(-0.05, 0.05, (36, 2))
     d = rng.uniform(0.95, 1.05, 36)
@@ -79,7 +80,8 @@ def _gas():
     return pos, d, v
 
 
-def _gas_energy(sim, kn):
+def gas_energy(sim, kn):
+    """Kinetic plus normal-spring energy of a frictionless scene without floor."""
     x, d = sim.positions, sim.diameters
     r = np.sqrt(((x[:, None, :] - x[None, :, :]) ** 2).sum(-1))
     overlap = np.clip(0.5 * (d[:, None] + d[None, :]) - r, 0, None)
@@ -89,15 +91,15 @@ def _gas_energy(sim, kn):
 
 def gas_energy_drift(params: Params, duration: float = 3.0, sample_every: int = 1) -> tuple[float, float]:
     """Elastic frictionless gas: (max relative energy error, wall s of the dynamics alone)."""
-    pos, d, v = _gas()
+    pos, d, v = elastic_gas()
     sim = Simulation(pos, d, v, params=params, name="elastic gas")
-    e0 = _gas_energy(sim, params.kn)
+    e0 = gas_energy(sim, params.kn)
     worst, wall = 0.0, 0.0
     for _ in range(int(duration / sim.dt / sample_every)):
         t0 = time.perf_counter()
         sim.step(sample_every)
         wall += time.perf_counter() - t0
-        worst = max(worst, abs(_gas_energy(sim, params.kn) - e0) / e0)
+        worst = max(worst, abs(gas_energy(sim, params.kn) - e0) / e0)
     return worst, wall
 
 
@@ -481,22 +483,31 @@ def leaves_out(pile, w: float = 5.0, steps: int = 20000, length_free_fall: float
         f"L = {length_free_fall:g}, {seeds} piles; {skipped / (skipped + simulated):.0%} of the grain-steps "
         f"skipped ({simulated:.3g} simulated vs {simulated_full:.3g} with the fall); mean N within 3 standard errors")
 
-    # 2. floor by lattice lookup, no floor-floor pairs, fixed grains never integrated
-    def lattice():
+    # 2. floor by lattice lookup, no floor-floor pairs, fixed grains never integrated.  A flow
+    # amplifies round-off chaotically, so the two are compared on the early trajectory (same
+    # grains, 1 000 steps) and timed over the whole run.
+    def by_id(sim, count):
+        keep = sim.ids < count
+        order = np.argsort(sim.ids[keep])
+        return sim.positions[keep][order]
+
+    def lattice(k):
         sim = restore(pile, params, Floor(pile.length, w))
-        sim.step(steps)
-        return sim.left_through_hole
+        sim.step(k)
+        return by_id(sim, pile.n)
 
-    def explicit():
+    def explicit(k):
         sim = _explicit_floor_scene(pile, w, params)
-        sim.step(steps)
-        return sim.left_through_hole
+        sim.step(k)
+        return by_id(sim, pile.n)
 
-    (s_on, t_on), (s_off, t_off) = _timed(lattice), _timed(explicit)
+    early_a, early_b = lattice(1000), explicit(1000)
+    gap = float(np.max(np.abs(early_a - early_b))) if early_a.shape == early_b.shape else np.inf
+    (_, t_on), (_, t_off) = _timed(lambda: lattice(steps)), _timed(lambda: explicit(steps))
     row("floor by lattice lookup (no floor neighbour search, no floor-floor pairs)",
-        "floor grains as ordinary list particles with inv_m = 0", t_on, t_off, f"s = {s_on} after {steps} steps",
-        f"s = {s_off} after {steps} steps", abs(s_on - s_off) <= max(3, 0.05 * s_on),
-        f"L = {pile.length:g} pile, w = {w:g}: the same contact law, round-off apart")
+        "floor grains as ordinary list particles with inv_m = 0", t_on, t_off, "trajectory",
+        f"max |dx| after 1000 steps = {gap:.1e}", gap < 1e-9,
+        f"L = {pile.length:g} pile, w = {w:g}, timed over {steps} steps: the same contact law, round-off apart")
 
     # 3. no tangential work when mu = 0 (and kt = 0)
     for label, p0 in (("mu = 0", params.replace(mu=0.0)), ("kt = 0", params.replace(kt=0.0))):
@@ -513,16 +524,21 @@ def leaves_out(pile, w: float = 5.0, steps: int = 20000, length_free_fall: float
         f"s = {r_on.avalanche_size}, h = {r_on.centre_height:.4f}", f"s = {r_off.avalanche_size}, h = {r_off.centre_height:.4f}",
         r_on.avalanche_size == r_off.avalanche_size and r_on.centre_height == r_off.centre_height)
 
-    # 5. removed grains compacted away
-    def removal(depth):
+    # 5. removed grains compacted away (compared on the grains still present after 1 000 steps)
+    def removal(depth, k):
         sim = restore(pile, params.replace(removal_depth=depth), Floor(pile.length, w))
-        sim.step(steps)
-        pos = sim.positions
-        return int(np.sum(pos[:, 1] >= -params.removal_depth)), sim
+        sim.step(k)
+        above = sim.positions[:, 1] >= -params.removal_depth
+        ids = sim.ids[above]
+        return ids, sim.positions[above][np.argsort(ids)]
 
-    ((kept_on, _), t_on), ((kept_off, _), t_off) = _timed(lambda: removal(params.removal_depth)), _timed(lambda: removal(1e9))
+    (ids_a, xa), (ids_b, xb) = removal(params.removal_depth, 1000), removal(1e9, 1000)
+    same_ids = np.array_equal(np.sort(ids_a), np.sort(ids_b))
+    gap = float(np.max(np.abs(xa - xb))) if same_ids and xa.size else (0.0 if same_ids else np.inf)
+    (_, t_on), (_, t_off) = (_timed(lambda: removal(params.removal_depth, steps)), _timed(lambda: removal(1e9, steps)))
     row("removed grains compacted away", "removal_depth = 1e9 (fallen grains kept falling)", t_on, t_off,
-        f"{kept_on} grains above the floor", f"{kept_off} grains above the floor", abs(kept_on - kept_off) <= max(3, 0.05 * kept_on))
+        "trajectory", f"same grains, max |dx| after 1000 steps = {gap:.1e}", same_ids and gap < 1e-9,
+        f"timed over {steps} steps")
 
     # 6. stop at equilibrium
     (r_on, t_on) = _timed(lambda: discharge(pile, w, params), 1)

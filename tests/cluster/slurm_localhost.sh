@@ -10,6 +10,7 @@ WORK=$(mktemp -d /tmp/pilesim-slurm.XXXXXX)
 PIDS=()
 say() { printf '[slurm-test] %s\n' "$*"; }
 
+SYSTEM_CONF=/etc/slurm/slurm.conf
 cleanup() {
   local pid
   for pid in "${PIDS[@]}"; do kill "$pid" 2>/dev/null || true; done
@@ -17,6 +18,10 @@ cleanup() {
     timeout 20 tail --pid="$pid" -f /dev/null 2>/dev/null || kill -9 "$pid" 2>/dev/null || true
   done
   say "stopped daemons: ${PIDS[*]:-none}"
+  pkill -f "$WORK" 2>/dev/null || true  # anything else of ours still bound to the work dir
+  # put back whatever slurm.conf the machine had
+  if [ -e "$WORK/slurm.conf.orig" ]; then mv -f "$WORK/slurm.conf.orig" "$SYSTEM_CONF"
+  elif [ -e "$WORK/slurm.conf.ours" ]; then rm -f "$SYSTEM_CONF"; fi
 }
 trap cleanup EXIT
 
@@ -35,12 +40,15 @@ if [ ! -s /etc/munge/munge.key ]; then
   chown munge:munge /etc/munge/munge.key
   chmod 0400 /etc/munge/munge.key
 fi
-SOCKET="$WORK/munge.socket"
-runuser -u munge -- /usr/sbin/munged --foreground --socket="$SOCKET" --pid-file="$WORK/munged.pid" \
-  --log-file="$WORK/munged.log" --seed-file="$WORK/munge.seed" &
+chmod 0755 "$WORK"  # munged wants every directory above its socket traversable
+install -d -m 0755 -o munge -g munge "$WORK/munge"
+SOCKET="$WORK/munge/munge.socket"
+# as root (--force) and in the foreground, so that $! is munged itself
+/usr/sbin/munged --force --foreground --socket="$SOCKET" --pid-file="$WORK/munge/munged.pid" \
+  --log-file="$WORK/munge/munged.log" --seed-file="$WORK/munge/munge.seed" &
 PIDS+=($!)
 for _ in $(seq 50); do [ -S "$SOCKET" ] && break; sleep 0.2; done
-[ -S "$SOCKET" ] || { say "munged did not start"; cat "$WORK/munged.log" || true; exit 1; }
+[ -S "$SOCKET" ] || { say "munged did not start"; cat "$WORK/munge/munged.log" || true; exit 1; }
 
 HOST=$(hostname -s)
 mkdir -p "$WORK/state" "$WORK/spool"
@@ -75,6 +83,11 @@ NodeName=$HOST NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=8000 State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
 
+# srun inside a batch job finds its configuration at the default path only
+mkdir -p /etc/slurm
+if [ -e "$SYSTEM_CONF" ]; then cp -p "$SYSTEM_CONF" "$WORK/slurm.conf.orig"; else touch "$WORK/slurm.conf.ours"; fi
+cp "$SLURM_CONF" "$SYSTEM_CONF"
+
 slurmctld -D -i -f "$SLURM_CONF" &
 PIDS+=($!)
 slurmd -D -f "$SLURM_CONF" &
@@ -104,6 +117,9 @@ say "SLURM run"
   >"$WORK/slurm.log" 2>&1) || { say "SLURM run failed"; tail -40 "$WORK/slurm.log"; tail -20 "$WORK/slurmctld.log"; exit 1; }
 submitted=$(grep -c "Job .* has been submitted with SLURM jobid" "$WORK/slurm.log" || true)
 say "SLURM jobs submitted: $submitted"
+groups=$(grep -c "Group job discharges" "$WORK/slurm.log" || true)
+say "grouped discharge jobs: $groups"
+[ "$groups" -gt 0 ] || { say "the discharge chunks were not grouped"; exit 1; }
 [ "$submitted" -gt 0 ] || { say "nothing went through SLURM"; exit 1; }
 
 python3 - "$WORK/local" "$WORK/slurm" <<'PY'
@@ -127,7 +143,11 @@ for path in sorted(local.glob("results/L*/discharges.parquet")):
     b = pd.read_parquet(slurm / path.relative_to(local)).drop(columns="wall_s")
     pd.testing.assert_frame_equal(a, b)
     checked += 1
-for name in ("results/summary.csv", "results/statistics/critical_width.json", "figures/fig4.pdf"):
+a = pd.read_csv(local / "results/summary.csv").drop(columns="deposition_wall_s_mean")  # a wall time
+b = pd.read_csv(slurm / "results/summary.csv").drop(columns="deposition_wall_s_mean")
+pd.testing.assert_frame_equal(a, b)
+checked += 1
+for name in ("results/statistics/critical_width.json", "results/statistics/peaks.parquet", "figures/fig4.pdf"):
     assert (local / name).read_bytes() == (slurm / name).read_bytes(), name
     checked += 1
 print(f"[slurm-test] identical to the local run: {checked} files compared")
