@@ -136,6 +136,15 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) ->
                            "deposit_chunk_min": (size * cal.deposit_per_pile(length) + cal.overhead) / 60,
                            "discharge_chunk_min_max": max(dis_chunk) / 60})
     critical_path = longest_deposit + longest_group
+    # cluster resources for the profile: the longest job of each kind with a 3x margin,
+    # twice the largest peak memory measured (minutes, MB)
+    longest_dis_chunk = max(p["discharge_chunk_min_max"] for p in per_length)
+    suggested = {
+        "deposit_chunk": {"runtime": int(math.ceil(3 * max(p["deposit_chunk_min"] for p in per_length))),
+                          "mem_mb": int(math.ceil(2 * cal.peak_rss_mb["deposit_chunk"])) if np.isfinite(cal.peak_rss_mb["deposit_chunk"]) else 2000},
+        "discharge_chunk": {"runtime": int(math.ceil(3 * longest_dis_chunk)),
+                            "mem_mb": int(math.ceil(2 * cal.peak_rss_mb["discharge_chunk"])) if np.isfinite(cal.peak_rss_mb["discharge_chunk"]) else 1000},
+    }
     return {
         "core_hours": core_s / 3600,
         "wall_hours_on_cores": max(core_s / cores, critical_path) / 3600,
@@ -146,6 +155,7 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) ->
         "bank_GB": bank_bytes / 1e9,
         "results_GB": rows * cal.result_bytes_per_row / 1e9,
         "per_length": per_length,
+        "suggested_set_resources": suggested,
         "calibration": {"deposit_cost_exponent": cal.deposit_exponent, "grains_exponent": cal.grains_exponent,
                         "job_overhead_s": cal.overhead, "bank_bytes_per_grain": cal.bank_bytes_per_grain,
                         "result_bytes_per_row": cal.result_bytes_per_row, "peak_rss_MB": cal.peak_rss_mb,

@@ -103,7 +103,23 @@ def gas_energy_drift(params: Params, duration: float = 3.0, sample_every: int = 
     return worst, wall
 
 
-def work_precision(fractions=(1 / 5, 1 / 10, 1 / 20, 1 / 50, 1 / 100), skins=(0.1, 0.2, 0.3, 0.5, 0.8)) -> pd.DataFrame:
+def relaxed_heap(criteria: EquilibriumCriteria) -> tuple[float, float, float]:
+    """A little heap relaxed under ``criteria``: (max residual force / weight, |floor load - weight| / weight, wall s).
+
+    Static equilibrium has an exact answer -- zero net force, the floor carries
+    the whole weight -- so the residuals are the error the thresholds allow."""
+    positions, diameters = STABILITY_SCENES["heap"]
+    t0 = time.perf_counter()
+    sim = Simulation(positions, diameters, floor=Floor(6.0), name="little heap")
+    relax(sim, criteria)
+    wall = time.perf_counter() - t0
+    weight = float(np.sum(sim.masses)) * sim.params.gravity
+    force = float(np.max(np.abs(sim.forces))) / weight if sim.n else 0.0
+    return force, abs(-sim.floor_force()[1] - weight) / weight, wall
+
+
+def work_precision(fractions=(1 / 5, 1 / 10, 1 / 20, 1 / 50, 1 / 100), skins=(0.1, 0.2, 0.3, 0.5, 0.8),
+                   threshold_scales=(100.0, 10.0, 1.0, 0.1, 0.01)) -> pd.DataFrame:
     """Error against the analytic answer and the wall time it cost, one row per (knob, value, observable)."""
     rows = []
     collision(Params(mu=0.0, gravity=0.0))  # warm-up: compile time is no part of any figure
@@ -133,6 +149,15 @@ def work_precision(fractions=(1 / 5, 1 / 10, 1 / 20, 1 / 50, 1 / 100), skins=(0.
         drift, wall = gas_energy_drift(p.replace(dt=_contact_time(p) / 20), duration=3.0, sample_every=20)
         rows.append({"knob": "skin", "value": skin, "dt_over_tc": 1 / 20, "observable": "gas_energy", "error": drift,
                      "wall_s": wall})
+    base = EquilibriumCriteria()
+    for scale in threshold_scales:
+        crit = dataclasses.replace(base, force_tolerance=base.force_tolerance * scale,
+                                   kinetic_tolerance=base.kinetic_tolerance * scale,
+                                   weight_tolerance=base.weight_tolerance * scale)
+        force, weight, wall = relaxed_heap(crit)
+        for obs, err in (("residual_force", force), ("floor_load", weight)):
+            rows.append({"knob": "equilibrium_thresholds", "value": scale, "dt_over_tc": np.nan, "observable": obs,
+                         "error": err, "wall_s": wall})
     return pd.DataFrame(rows)
 
 

@@ -15,7 +15,7 @@ from .figures import COLUMN_WIDTH, STYLE, save  # noqa: E402
 def work_precision(table: pd.DataFrame, outputs) -> None:
     """Error against the analytic answer vs the wall time it cost, log-log, one curve per knob and observable."""
     with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(1, 2, figsize=(2 * COLUMN_WIDTH, 2.6))
+        fig, axes = plt.subplots(1, 3, figsize=(3 * COLUMN_WIDTH, 2.6))
         dt = table[table["knob"] == "dt"]
         for obs, g in dt.groupby("observable"):
             g = g.dropna(subset=["error", "wall_s"]).sort_values("wall_s")
@@ -35,6 +35,17 @@ def work_precision(table: pd.DataFrame, outputs) -> None:
         axes[1].set_xlabel(r"Verlet skin ($\bar d$)")
         axes[1].set_ylabel("wall time / best")
         axes[1].set_title("knob: skin (cost only; the error does not move)", fontsize=8)
+        eq = table[table["knob"] == "equilibrium_thresholds"]
+        for obs, g in eq.groupby("observable"):
+            g = g.sort_values("wall_s")
+            axes[2].loglog(g["wall_s"], g["error"].clip(lower=1e-17), "o-", label=obs.replace("_", " "))
+            for _, r in g.iterrows():
+                axes[2].annotate(f"x{r['value']:g}", (r["wall_s"], max(r["error"], 1e-17)), fontsize=5,
+                                 textcoords="offset points", xytext=(2, 2))
+        axes[2].set_xlabel("wall time to equilibrium (s)")
+        axes[2].set_ylabel("residual / weight")
+        axes[2].set_title("knob: equilibrium thresholds (x default)", fontsize=8)
+        axes[2].legend(frameon=False)
         save(fig, outputs)
 
 
