@@ -55,7 +55,7 @@ def fig1(pile, snapshots: list[dict], outputs, style: dict | None = None) -> Non
     """
     with plt.rc_context({**STYLE, **(style or {})}):
         n = 1 + len(snapshots)
-        fig, axes = plt.subplots(n, 1, figsize=(COLUMN_WIDTH, 1.15 * n + 0.2), sharex=True)
+        fig, axes = plt.subplots(n, 1, figsize=(COLUMN_WIDTH, 1.45 * n + 0.3), sharex=True, constrained_layout=True)
         axes = np.atleast_1d(axes)
         length = pile.length
         top = max(float((pile.grains["y"] + pile.grains["d"] / 2).max()) if pile.n else 1.0, 1.0)

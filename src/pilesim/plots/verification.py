@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -15,7 +16,7 @@ from .figures import COLUMN_WIDTH, STYLE, save  # noqa: E402
 def work_precision(table: pd.DataFrame, outputs) -> None:
     """Error against the analytic answer vs the wall time it cost, log-log, one curve per knob and observable."""
     with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(1, 3, figsize=(3 * COLUMN_WIDTH, 2.6))
+        fig, axes = plt.subplots(1, 3, figsize=(3 * COLUMN_WIDTH, 2.6), constrained_layout=True)
         dt = table[table["knob"] == "dt"]
         for obs, g in dt.groupby("observable"):
             g = g.dropna(subset=["error", "wall_s"]).sort_values("wall_s")
@@ -28,13 +29,11 @@ def work_precision(table: pd.DataFrame, outputs) -> None:
         axes[0].set_title(r"knob: $\Delta t$ ($t_c/5 \ldots t_c/100$)", fontsize=8)
         axes[0].legend(frameon=False)
         sk = table[table["knob"] == "skin"].sort_values("value")
-        axes[1].plot(sk["value"], sk["wall_s"] / sk["wall_s"].min(), "o-", color="k", label="wall time (relative)")
-        ax2 = axes[1].twinx()
-        ax2.plot(sk["value"], sk["error"], "s--", color="tab:red", label="energy error")
-        ax2.set_ylabel("gas energy error", color="tab:red")
+        axes[1].plot(sk["value"], sk["wall_s"] / sk["wall_s"].min(), "o-", color="k")
         axes[1].set_xlabel(r"Verlet skin ($\bar d$)")
         axes[1].set_ylabel("wall time / best")
-        axes[1].set_title("knob: skin (cost only; the error does not move)", fontsize=8)
+        spread = sk["error"].max() / sk["error"].min() - 1 if len(sk) else 0.0
+        axes[1].set_title(f"knob: skin (cost only: the energy error moves by {spread:.0e})", fontsize=8)
         eq = table[table["knob"] == "equilibrium_thresholds"]
         for obs, g in eq.groupby("observable"):
             g = g.sort_values("wall_s")
@@ -53,7 +52,7 @@ def statistical_accuracy(table: pd.DataFrame, outputs) -> None:
     """N and <h>/L with 95 % CIs for each setting, against CPU; the finest dt is the reference band."""
     with plt.rc_context(STYLE):
         observables = [("N", np.nan)] + [("h_over_L", w) for w in sorted(table["w"].dropna().unique())]
-        fig, axes = plt.subplots(1, len(observables), figsize=(2 * COLUMN_WIDTH, 2.4))
+        fig, axes = plt.subplots(1, len(observables), figsize=(2.4 * COLUMN_WIDTH, 2.4), constrained_layout=True)
         ref_knob = table[table["knob"] == "dt_safety"]
         ref_value = ref_knob["value"].min()
         for ax, (obs, w) in zip(np.atleast_1d(axes), observables):
@@ -69,6 +68,7 @@ def statistical_accuracy(table: pd.DataFrame, outputs) -> None:
                     ax.annotate(f"{r['value']:g}", (r["cpu_s"], r["mean"]), fontsize=5, textcoords="offset points",
                                 xytext=(3, 3))
             ax.set_xscale("log")
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
             ax.set_xlabel("CPU (s)")
             ax.set_title("N" if obs == "N" else rf"$\langle h\rangle/L$, w = {w:g}", fontsize=8)
         np.atleast_1d(axes)[0].legend(frameon=False, fontsize=5)
