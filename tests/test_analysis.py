@@ -30,6 +30,7 @@ def test_peak_fit_recovers_the_centre(model):
     noisy = truth + rng.normal(0, 0.003, w.size)
     f = fits.fit_peak(w, noisy, np.full(w.size, 0.003), model)  # default window around the maximum
     assert f.ok and f.centre == pytest.approx(4.6, abs=0.05)
+    assert np.max(np.abs(f.curve(w) - truth)) < 0.02  # the fitted curve follows the truth
     # over all 13 points (9 dof) the chi2/dof of a correct model lies in [0.3, 2.1] 95 % of the time
     full = fits.fit_peak(w, noisy, np.full(w.size, 0.003), model, window=None)
     assert full.centre == pytest.approx(4.6, abs=0.05) and 0.2 < full.chi2_per_dof < 2.5

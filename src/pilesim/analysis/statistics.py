@@ -75,7 +75,3 @@ def height_statistics(discharges: pd.DataFrame, replicates: int = 1000, confiden
             })
     return pd.DataFrame(rows), sigma_reps
 
-
-def pile_sizes(meta_rows: list[dict]) -> pd.DataFrame:
-    """N per bank pile, with its deposition cost."""
-    return pd.DataFrame(meta_rows)
