@@ -25,6 +25,7 @@ import pandas as pd
 import yaml
 
 from .config import pile_chunks, piles_for, width_grid
+from .pipeline import read_tables
 
 
 def _power_law(x, y):
@@ -49,9 +50,8 @@ def _benchmarks(directory: Path, pattern: str) -> pd.DataFrame:
 class Calibration:
     def __init__(self, results: Path, benchmarks: Path):
         self.results = results
-        self.banks = pd.concat([pd.read_parquet(p) for p in sorted(results.glob("L*/bank.parquet"))], ignore_index=True)
-        self.discharges = pd.concat([pd.read_parquet(p) for p in sorted(results.glob("L*/discharges.parquet"))],
-                                    ignore_index=True)
+        self.banks = read_tables(sorted(results.glob("L*/bank.parquet")))
+        self.discharges = read_tables(sorted(results.glob("L*/discharges.parquet")))
         if self.banks.empty or self.discharges.empty:
             raise SystemExit(f"no finished run under {results} (need L*/bank.parquet and L*/discharges.parquet)")
         per_l = self.banks.groupby("L")

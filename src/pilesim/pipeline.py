@@ -31,6 +31,11 @@ def write_table(df: pd.DataFrame, path: str | Path) -> None:
     atomic_write(path, lambda tmp: df.to_parquet(tmp, index=False, compression="zstd"))
 
 
+def read_tables(paths) -> pd.DataFrame:
+    """The parquet tables at ``paths``, one after the other."""
+    return pd.concat([pd.read_parquet(p) for p in paths], ignore_index=True)
+
+
 def write_json(obj, path: str | Path) -> None:
     def dump(tmp):
         with open(tmp, "w") as fh:
@@ -105,16 +110,16 @@ def discharge_snapshot(bank: str, pile_id: int, w: float, physics: dict, protoco
 
 
 def concat_tables(inputs: Sequence[str], out: str) -> None:
-    write_table(pd.concat([pd.read_parquet(p) for p in inputs], ignore_index=True), out)
+    write_table(read_tables(inputs), out)
 
 
 def cdf(discharges: Sequence[str], out: str) -> None:
-    d = pd.concat([pd.read_parquet(p) for p in discharges], ignore_index=True)
+    d = read_tables(discharges)
     write_table(statistics.cdf_table(d), out)
 
 
 def heights(discharges: Sequence[str], replicates: int, confidence: float, seed: int, out: str, out_reps: str) -> None:
-    d = pd.concat([pd.read_parquet(p) for p in discharges], ignore_index=True)
+    d = read_tables(discharges)
     table, reps = statistics.height_statistics(d, replicates, confidence, seed)
     write_table(table, out)
     rows = [pd.DataFrame({"L": length, "replicate": np.repeat(np.arange(r.shape[0]), r.shape[1]),
@@ -162,7 +167,7 @@ def critical_width(peak_table: str, replicates_table: str, confidence: float, ou
 
 
 def summary(bank_tables: Sequence[str], peak_table: str, critical_json: str, out_csv: str, out_md: str) -> None:
-    banks = pd.concat([pd.read_parquet(p) for p in bank_tables], ignore_index=True)
+    banks = read_tables(bank_tables)
     p = pd.read_parquet(peak_table).set_index("L")
     with open(critical_json) as fh:
         crit = json.load(fh)
@@ -215,8 +220,8 @@ def verification(rule: str, inputs: dict, params: dict, out: str) -> None:
         table = v.statistical_accuracy(float(params["length"]), int(params["piles"]), params["widths"],
                                        int(params["seed"]))
     elif rule == "verification_critical_width_vs_piles":
-        d = pd.concat([pd.read_parquet(p) for p in inputs["discharges"]], ignore_index=True)
-        b = pd.concat([pd.read_parquet(p) for p in inputs["banks"]], ignore_index=True)
+        d = read_tables(inputs["discharges"])
+        b = read_tables(inputs["banks"])
         table = v.critical_width_vs_piles(d, b, model=params["model"], window=params["window"],
                                           seed=int(params["seed"]))
     elif rule == "verification_stability":
