@@ -41,3 +41,16 @@ def test_bad_values_name_their_key(changes, key):
 def test_discharge_equilibrium_overrides_merge_with_its_defaults():
     p = make_discharge({"equilibrium": {"max_time": 10.0}})
     assert p.equilibrium.max_time == 10.0 and p.equilibrium.force_tolerance == 1e-3
+    # the protocol itself merges onto its own (discharge) criteria, not the bank's
+    from pilesim import DepositionProtocol, DischargeProtocol
+
+    assert DischargeProtocol.from_dict({"equilibrium": {"max_time": 10.0}}) == p
+    assert DepositionProtocol.from_dict({"equilibrium": {"max_time": 10.0}}).equilibrium.force_tolerance == 1e-5
+
+
+def test_scaled_criteria_scale_the_three_thresholds_only():
+    from pilesim import EquilibriumCriteria
+
+    c = EquilibriumCriteria().scaled(10.0)
+    assert (c.force_tolerance, c.kinetic_tolerance, c.weight_tolerance) == pytest.approx((1e-4, 1e-13, 1e-4))
+    assert c.max_time == EquilibriumCriteria().max_time and c.confirmations == EquilibriumCriteria().confirmations

@@ -10,7 +10,6 @@ from typing import Any
 
 from .deposition import DepositionProtocol
 from .discharge import DischargeProtocol
-from .equilibrium import EquilibriumCriteria
 from .params import Params
 
 
@@ -55,13 +54,7 @@ def make_deposition(values: dict[str, Any] | None) -> DepositionProtocol:
 
 
 def make_discharge(values: dict[str, Any] | None) -> DischargeProtocol:
-    values = dict(values or {})
-    if "equilibrium" in values:
-        from .discharge import DISCHARGE_EQUILIBRIUM
-
-        merged = {**DISCHARGE_EQUILIBRIUM.__dict__, **values["equilibrium"]}
-        values["equilibrium"] = EquilibriumCriteria(**merged)
-    return DischargeProtocol.from_dict(values)
+    return DischargeProtocol.from_dict(dict(values or {}))
 
 
 def check_config(config: dict[str, Any]) -> None:

@@ -45,12 +45,22 @@ class EquilibriumCriteria:
         if self.check_interval <= 0 or self.max_time <= 0 or self.confirmations < 1:
             raise ValueError("EquilibriumCriteria.check_interval, max_time and confirmations must be > 0")
 
+    def scaled(self, factor: float) -> "EquilibriumCriteria":
+        """The same criteria with the force, kinetic and weight thresholds multiplied by ``factor``."""
+        return dataclasses.replace(self, force_tolerance=self.force_tolerance * factor,
+                                   kinetic_tolerance=self.kinetic_tolerance * factor,
+                                   weight_tolerance=self.weight_tolerance * factor)
+
 
 def protocol_from_dict(cls, values: dict):
-    """A protocol dataclass from plain values, its nested ``equilibrium`` criteria included."""
+    """A protocol dataclass from plain values, its nested ``equilibrium`` criteria included.
+
+    Equilibrium values override the protocol's *own* default criteria (the
+    discharge protocol's are looser than the bank's), not the class defaults."""
     values = dict(values)
     if isinstance(values.get("equilibrium"), dict):
-        values["equilibrium"] = EquilibriumCriteria(**values["equilibrium"])
+        own = {f.name: f for f in dataclasses.fields(cls)}["equilibrium"].default_factory()
+        values["equilibrium"] = dataclasses.replace(own, **values["equilibrium"])
     return cls(**values)
 
 

@@ -151,10 +151,7 @@ def work_precision(fractions=(1 / 5, 1 / 10, 1 / 20, 1 / 50, 1 / 100), skins=(0.
                      "wall_s": wall})
     base = EquilibriumCriteria()
     for scale in threshold_scales:
-        crit = dataclasses.replace(base, force_tolerance=base.force_tolerance * scale,
-                                   kinetic_tolerance=base.kinetic_tolerance * scale,
-                                   weight_tolerance=base.weight_tolerance * scale)
-        force, weight, wall = relaxed_heap(crit)
+        force, weight, wall = relaxed_heap(base.scaled(scale))
         for obs, err in (("residual_force", force), ("floor_load", weight)):
             rows.append({"knob": "equilibrium_thresholds", "value": scale, "dt_over_tc": np.nan, "observable": obs,
                          "error": err, "wall_s": wall})
@@ -165,10 +162,7 @@ def work_precision(fractions=(1 / 5, 1 / 10, 1 / 20, 1 / 50, 1 / 100), skins=(0.
 def _settings(dt_safeties, threshold_scales):
     out = [("dt_safety", s, Params(dt_safety=s), DISCHARGE_EQUILIBRIUM) for s in dt_safeties]
     for scale in threshold_scales:
-        eq = dataclasses.replace(DISCHARGE_EQUILIBRIUM, force_tolerance=DISCHARGE_EQUILIBRIUM.force_tolerance * scale,
-                                 kinetic_tolerance=DISCHARGE_EQUILIBRIUM.kinetic_tolerance * scale,
-                                 weight_tolerance=DISCHARGE_EQUILIBRIUM.weight_tolerance * scale)
-        out.append(("discharge_thresholds", scale, Params(), eq))
+        out.append(("discharge_thresholds", scale, Params(), DISCHARGE_EQUILIBRIUM.scaled(scale)))
     return out
 
 
