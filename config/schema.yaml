@@ -3,7 +3,9 @@ title: pilesim workflow configuration
 description: >
   Lengths L, outlet widths w, piles per L and the physics, numerics and protocol
   values of pilesim.Params, DepositionProtocol and DischargeProtocol.  Unknown
-  keys are errors, so a typo stops the run before any job.
+  keys are errors, so a typo stops the run before any job.  The schema checks
+  types and ranges only: every default has one source, the package's dataclass
+  that uses it (pilesim.config.resolve fills them in).
 type: object
 additionalProperties: false
 required: [lengths, widths, piles, chunk_size, seed]
@@ -80,14 +82,13 @@ properties:
     type: object
     additionalProperties: false
     properties:
-      bootstrap: {type: integer, minimum: 20, default: 1000}
-      confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.95}
-      peak: {enum: [gaussian, lorentzian], default: gaussian}
+      bootstrap: {type: integer, minimum: 20}
+      confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      peak: {enum: [gaussian, lorentzian]}
       peak_window:
         description: fit sigma_h(w) within this distance of its largest point (null = all widths)
         type: [number, "null"]
         exclusiveMinimum: 0
-        default: 1.5
   verification:
     description: the verification target (snakemake verification)
     type: object

@@ -4,10 +4,8 @@ widths: {min: 1.0, max: 6.0, step: 1.0}
 piles: {10: 4, 15: 4}
 chunk_size: 2
 seed: 7
-params: {}
 deposition: {min_layers: 10}
-discharge: {detect_arch: false}
-statistics: {bootstrap: 200, confidence: 0.95, peak: gaussian}
+statistics: {bootstrap: 200}
 figures:
   fig1: {length: 15, widths: [1.0, 3.0], pile: 0}
   fig2: {length: 15}

@@ -46,7 +46,7 @@ def test_weighted_line_and_extrapolation_cover_the_truth():
     lengths = np.array([25.0, 50.0, 75.0, 100.0, 125.0])
     err = np.full(5, 0.05)
     covered = 0
-    for trial in range(200):
+    for _ in range(200):
         wc = 5.0 - 20.0 / lengths + rng.normal(0, 0.05, 5)
         fit, lo, hi = fits.extrapolate_critical_width(lengths, wc, err)
         covered += lo <= 5.0 <= hi

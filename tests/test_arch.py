@@ -30,8 +30,10 @@ def test_empty_hole_has_no_arch():
     x = np.array([-2.0, -3.0, 2.0, 3.0])
     y = np.array([0.55, 0.55, 0.55, 0.55])
     pairs = np.array([[0, 1], [2, 3]])
-    assert blocking_arch(x, y, pairs[:, 0], pairs[:, 1], np.array([0, 1, 2, 3]),
-                         np.array([-2.0, -3.0, 2.0, 3.0]), 2.4) is None
+    assert (
+        blocking_arch(x, y, pairs[:, 0], pairs[:, 1], np.array([0, 1, 2, 3]), np.array([-2.0, -3.0, 2.0, 3.0]), 2.4)
+        is None
+    )
 
 
 def test_collapsed_pile_and_no_hole_have_no_arch():

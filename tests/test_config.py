@@ -21,17 +21,28 @@ def test_chunks_are_whole_and_stable():
 
 
 def _config(**changes):
-    base = {"lengths": [10], "widths": {"min": 1.0, "max": 3.0, "step": 1.0}, "piles": {10: 4}, "chunk_size": 2,
-            "seed": 1}
+    base = {
+        "lengths": [10],
+        "widths": {"min": 1.0, "max": 3.0, "step": 1.0},
+        "piles": {10: 4},
+        "chunk_size": 2,
+        "seed": 1,
+    }
     base.update(changes)
     return base
 
 
 @pytest.mark.parametrize(
     "changes,key",
-    [({"piles": {10: 3}}, "piles"), ({"piles": {20: 4}}, "piles"), ({"params": {"kn": -1}}, "params"),
-     ({"params": {"mu": "lots"}}, "params"), ({"deposition": {"min_layers": 0}}, "deposition"),
-     ({"widths": {"min": 5, "max": 1, "step": 1}}, "widths"), ({"lengths": [-5]}, "lengths")],
+    [
+        ({"piles": {10: 3}}, "piles"),
+        ({"piles": {20: 4}}, "piles"),
+        ({"params": {"kn": -1}}, "params"),
+        ({"params": {"mu": "lots"}}, "params"),
+        ({"deposition": {"min_layers": 0}}, "deposition"),
+        ({"widths": {"min": 5, "max": 1, "step": 1}}, "widths"),
+        ({"lengths": [-5]}, "lengths"),
+    ],
 )
 def test_bad_values_name_their_key(changes, key):
     with pytest.raises(ValueError, match=f"'{key}'"):
@@ -54,3 +65,61 @@ def test_scaled_criteria_scale_the_three_thresholds_only():
     c = EquilibriumCriteria().scaled(10.0)
     assert (c.force_tolerance, c.kinetic_tolerance, c.weight_tolerance) == pytest.approx((1e-4, 1e-13, 1e-4))
     assert c.max_time == EquilibriumCriteria().max_time and c.confirmations == EquilibriumCriteria().confirmations
+
+
+def test_every_default_has_one_source():
+    # a configuration naming nothing resolves to the dataclasses' own defaults
+    import dataclasses
+
+    from pilesim import DepositionProtocol, DischargeProtocol, Params
+    from pilesim.config import FIGURES, StatisticsSettings, resolve
+    from pilesim.verification.settings import VerificationSettings
+
+    r = resolve(_config())
+    assert r["params"] == dict(sorted(Params().to_dict().items()))
+    assert r["deposition"]["equilibrium"] == dict(sorted(dataclasses.asdict(DepositionProtocol().equilibrium).items()))
+    assert r["discharge"]["detect_arch"] is DischargeProtocol().detect_arch is False
+    assert r["statistics"] == dict(sorted(dataclasses.asdict(StatisticsSettings()).items()))
+    assert r["verification"]["widths"] == list(VerificationSettings().widths)
+    assert set(r["figures"]) == set(FIGURES)
+
+
+def test_rules_read_no_fallback_defaults():
+    # defaults live in the package: a rule file that writes `.get(key, literal)` would be a second source
+    from pathlib import Path
+
+    rules = Path(__file__).resolve().parents[1] / "workflow" / "rules"
+    for path in rules.glob("*.smk"):
+        assert ".get(" not in path.read_text(), path.name
+
+
+def test_the_default_study_states_only_its_own_choices():
+    # config/config.yaml must not restate a package default (that would be a second, drifting copy)
+    from pathlib import Path
+
+    import yaml
+
+    from pilesim.config import resolve
+
+    repo = Path(__file__).resolve().parents[1]
+    study = yaml.safe_load((repo / "config" / "config.yaml").read_text())
+    bare = {k: study[k] for k in ("lengths", "widths", "piles", "chunk_size", "seed")}
+    defaults = resolve(bare)
+
+    def restated(section, values, base):
+        for key, value in values.items():
+            if isinstance(value, dict):
+                yield from restated(f"{section}.{key}", value, base[key])
+            elif base.get(key) == (list(value) if isinstance(value, tuple) else value):
+                yield f"{section}.{key}"
+
+    extra = {k: v for k, v in study.items() if k not in bare}
+    assert list(restated("config", extra, defaults)) == []
+
+
+def test_the_same_values_in_another_key_order_resolve_to_the_same_spelling():
+    from pilesim.config import resolve
+
+    a = _config(params={"kn": 2000.0, "mu": 0.5}, statistics={"peak": "lorentzian", "bootstrap": 50})
+    b = _config(statistics={"bootstrap": 50, "peak": "lorentzian"}, params={"mu": 0.5, "kn": 2000.0})
+    assert repr(resolve(a)) == repr(resolve(b))

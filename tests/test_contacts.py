@@ -1,16 +1,22 @@
-"""The contact law against analytic two-body answers (MODEL.md, "Contact forces")."""
+"""The contact law against analytic two-body answers (docs/model.md, "Contact forces")."""
 
 import math
 
 import numpy as np
 import pytest
-from conftest import MASS_D1, head_on, pair_contact_time
 
 from pilesim import Params, Simulation
+from pilesim.verification.scenes import MASS_D1, collision, contact_time, restitution
 
 M_EFF = 0.5 * MASS_D1
-T_C = pair_contact_time(M_EFF)
+T_C = contact_time(M_EFF, 1000.0)
 OMEGA = math.pi / T_C
+
+
+def head_on(params):
+    """(restitution, contact duration, scene) of the head-on pair at unit approach speed."""
+    e, duration, _, sim = collision(params)
+    return e, duration, sim
 
 
 def _params(zeta, clip=False, steps_per_contact=400):
@@ -28,18 +34,18 @@ def test_elastic_head_on_restitution_and_contact_time():
 @pytest.mark.parametrize("zeta", [0.1, 0.3, 0.6])
 def test_damped_restitution(zeta):
     e, duration, sim = head_on(_params(zeta))
-    expected = math.exp(-math.pi * zeta / math.sqrt(1 - zeta**2))
-    # Damping is evaluated with half-step velocities (MODEL.md) and the unclipped
+    expected = restitution(zeta)
+    # Damping is evaluated with half-step velocities (docs/model.md) and the unclipped
     # force -gamma v_n is still finite when the overlap closes, so the step that
     # straddles separation errs by up to (gamma/m_eff) dt = 2 zeta omega dt in e.
     tol = 2 * zeta * OMEGA * sim.dt + 1e-4
     assert abs(e - expected) / expected <= tol
-    assert abs(duration - T_C / math.sqrt(1 - zeta**2)) <= 1.5 * sim.dt
+    assert abs(duration - contact_time(M_EFF, 1000.0, zeta)) <= 1.5 * sim.dt
 
 
 def test_damped_restitution_converges_with_dt():
     zeta = 0.3
-    expected = math.exp(-math.pi * zeta / math.sqrt(1 - zeta**2))
+    expected = restitution(zeta)
     coarse = abs(head_on(_params(zeta, steps_per_contact=20))[0] - expected)
     fine = abs(head_on(_params(zeta, steps_per_contact=800))[0] - expected)
     assert fine < coarse / 5
@@ -100,8 +106,9 @@ def test_tangential_force_and_torques_have_the_model_signs():
 def test_no_tangential_work_without_friction():
     for p in (Params(mu=0.0, gravity=0.0), Params(kt=0.0, gravity=0.0)):
         assert not p.friction
-        sim = Simulation([[-0.6, 0.25], [0.6, -0.25]], [1.0, 1.0], velocities=[[1, 0], [-1, 0]], spins=[2.0, 0.0],
-                         params=p)
+        sim = Simulation(
+            [[-0.6, 0.25], [0.6, -0.25]], [1.0, 1.0], velocities=[[1, 0], [-1, 0]], spins=[2.0, 0.0], params=p
+        )
         sim.run(1.0)
         assert np.all(sim.spins == [2.0, 0.0])  # no torque was ever applied
         assert np.all(sim.contacts()["pair_spring"] == 0.0)

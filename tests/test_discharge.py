@@ -5,7 +5,7 @@ import pytest
 
 from pilesim import Params
 from pilesim.deposition import DepositionProtocol, deposit
-from pilesim.discharge import centre_height, discharge
+from pilesim.discharge import DischargeProtocol, centre_height, discharge
 
 
 @pytest.fixture(scope="module")
@@ -20,7 +20,7 @@ def test_discharge_never_modifies_the_bank_pile(pile):
 
 
 def test_no_hole_no_avalanche_and_the_height_is_unchanged(pile):
-    r = discharge(pile, 0.0)
+    r = discharge(pile, 0.0, protocol=DischargeProtocol(detect_arch=True))
     g = pile.grains
     assert r.avalanche_size == 0 and r.side_losses == 0 and r.stopped_by == "equilibrium"
     assert r.centre_height == pytest.approx(centre_height(g["x"], g["y"], g["d"]), abs=1e-6)
@@ -50,7 +50,7 @@ def test_a_wide_hole_discharges_and_the_counts_add_up(pile):
 def test_blocked_outlet_has_an_arch_anchored_on_both_sides(pile):
     arches = 0
     for w in (1.5, 2.0, 2.5, 3.0):
-        r = discharge(pile, w)
+        r = discharge(pile, w, protocol=DischargeProtocol(detect_arch=True))
         if r.arch is None:
             continue
         arches += 1

@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
-from conftest import MASS_D1
 
 from pilesim import Floor, Params, Simulation
 from pilesim.equilibrium import EquilibriumCriteria, relax
+from pilesim.verification.scenes import MASS_D1, ROLLING_SPEED_RATIO
 
 
 def test_grain_resting_in_a_groove_carries_its_weight_to_the_floor():
@@ -33,7 +33,7 @@ def test_sliding_disk_ends_up_rolling_at_two_thirds():
     v0 = 0.2
     sim = Simulation([[0.0, 0.5477]], [1.0], params=Params(dt=2.5e-4), floor=Floor(20.0))
     sim.run(5.0)
-    sim._vx[0], sim._om[0] = v0, 0.0
+    sim.set_velocities([[v0, 0.0]], [0.0])
     invariant = []
     while True:
         sim.step(5)
@@ -42,7 +42,7 @@ def test_sliding_disk_ends_up_rolling_at_two_thirds():
         if v + 0.5 * w <= 1e-3 * v0:
             break
     assert np.allclose(invariant, v0, rtol=1e-2)
-    assert v / v0 == pytest.approx(2 / 3, rel=2e-2)
+    assert v / v0 == pytest.approx(ROLLING_SPEED_RATIO, rel=2e-2)
     # and it keeps rolling without slipping
     sim.run(2.0)
     v, w = sim.velocities[0, 0], sim.spins[0]

@@ -1,12 +1,10 @@
 """Velocity Verlet, removal of grains and the stability guard."""
 
-import math
-
 import numpy as np
 import pytest
 
 from pilesim import Floor, Params, Simulation, StabilityError
-from pilesim.verification import elastic_gas, gas_energy
+from pilesim.verification.scenes import contact_time, elastic_gas, gas_energy
 
 
 def test_free_fall_is_the_exact_parabola():
@@ -22,7 +20,7 @@ def test_free_fall_is_the_exact_parabola():
 
 def test_elastic_frictionless_gas_conserves_energy_to_second_order():
     pos, d, v = elastic_gas()
-    t_c = math.pi * math.sqrt(0.5 * (0.95 / 1.05) ** 2 / 1000.0)
+    t_c = contact_time(0.5 * (0.95 / 1.05) ** 2, 1000.0)  # the lightest pair
     fractions = np.array([1 / 10, 1 / 20, 1 / 40, 1 / 80])
     errors = []
     for frac in fractions:
@@ -67,14 +65,19 @@ def test_blow_up_stops_with_an_error_naming_scene_and_parameters():
 
 @pytest.mark.parametrize("zeta", [0.0, 0.5, 1.0])
 def test_just_below_the_two_body_bound_is_stable(zeta):
-    # the derived bound is that of the two-body modes (MODEL.md); at 0.97 of it a
+    # the derived bound is that of the two-body modes (docs/model.md); at 0.97 of it a
     # pressed pair of the lightest grains and a light grain in a floor groove
     # (two floor contacts: the same stiffness as the pair mode) stay bounded.
     # Many-contact assemblies are stiffer, which dt_safety covers.
     p = Params(damping_ratio=zeta)
     p = p.replace(dt=0.97 * p.stability_bound())
-    pair = Simulation([[-0.45, 0.0], [0.45, 0.0]], [0.95, 0.95], velocities=[[0.3, 0.1], [-0.3, 0.0]],
-                      spins=[1.0, 0.0], params=p.replace(gravity=0.0))
+    pair = Simulation(
+        [[-0.45, 0.0], [0.45, 0.0]],
+        [0.95, 0.95],
+        velocities=[[0.3, 0.1], [-0.3, 0.0]],
+        spins=[1.0, 0.0],
+        params=p.replace(gravity=0.0),
+    )
     e0 = pair.kinetic_energy() + 0.5 * p.kn * 0.05**2  # kinetic + the initial overlap's spring
     pair.run(20.0)
     # bounded (Verlet's shadow energy differs from the true one near the bound)

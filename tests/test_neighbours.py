@@ -17,10 +17,7 @@ def test_verlet_list_finds_every_pair_within_the_cutoff(rng):
     p = Params(gravity=0.0)
     sim = Simulation(pos, d, params=p)
     n = sim.n
-    listed = set()
-    for i in range(n):
-        for s in range(sim._count[i]):
-            listed.add((i, int(sim._nbr[i, s])))
+    listed = sim.neighbour_pairs()
     r = np.sqrt(((pos[:, None] - pos[None]) ** 2).sum(-1))
     cut = 0.5 * (d[:, None] + d[None]) + p.skin
     brute = {(i, j) for i in range(n) for j in range(i + 1, n) if r[i, j] < cut[i, j]}
@@ -33,7 +30,7 @@ def test_growing_the_rows_changes_nothing(rng):
     b = Simulation(pos, d, floor=Floor(14.0), neighbour_capacity=32)
     a.run(3.0)
     b.run(3.0)
-    assert a._nbr.shape[1] > 1
+    assert a.kernel_state[1].nbr.shape[1] > 1
     assert np.array_equal(a.positions, b.positions) and np.array_equal(a.spins, b.spins)
 
 

@@ -9,9 +9,21 @@ from pilesim import Floor, Params, Simulation, StabilityError
 
 @pytest.mark.parametrize(
     "field,value",
-    [("kn", -1.0), ("kn", 0.0), ("kt", -5.0), ("mu", -0.1), ("damping_ratio", -0.5), ("gravity", float("nan")),
-     ("skin", 0.0), ("dt", -1e-3), ("dt", float("inf")), ("dt_safety", 1.5), ("max_overlap", 0.4),
-     ("kn", float("inf")), ("mu", "0.9")],
+    [
+        ("kn", -1.0),
+        ("kn", 0.0),
+        ("kt", -5.0),
+        ("mu", -0.1),
+        ("damping_ratio", -0.5),
+        ("gravity", float("nan")),
+        ("skin", 0.0),
+        ("dt", -1e-3),
+        ("dt", float("inf")),
+        ("dt_safety", 1.5),
+        ("max_overlap", 0.4),
+        ("kn", float("inf")),
+        ("mu", "0.9"),
+    ],
 )
 def test_bad_value_names_the_field(field, value):
     with pytest.raises(ValueError, match=field):
@@ -20,7 +32,15 @@ def test_bad_value_names_the_field(field, value):
 
 def test_paper_defaults():
     p = Params()
-    assert (p.kn, p.kt, p.mu, p.damping_ratio, p.clip_tensile, p.gravity, p.dt) == (1000, 750, 0.9, 1.0, False, 1.0, None)
+    assert (p.kn, p.kt, p.mu, p.damping_ratio, p.clip_tensile, p.gravity, p.dt) == (
+        1000,
+        750,
+        0.9,
+        1.0,
+        False,
+        1.0,
+        None,
+    )
 
 
 def test_stability_bound_is_the_stiffest_mode():
@@ -47,8 +67,15 @@ def test_too_large_dt_is_refused_before_the_first_step():
     assert sim.steps_done == 0
 
 
-@pytest.mark.parametrize("kw", [{"length": -1.0}, {"length": float("nan")}, {"length": 10.0, "hole_width": -1.0},
-                                {"length": 10.0, "hole_width": float("inf")}])
+@pytest.mark.parametrize(
+    "kw",
+    [
+        {"length": -1.0},
+        {"length": float("nan")},
+        {"length": 10.0, "hole_width": -1.0},
+        {"length": 10.0, "hole_width": float("inf")},
+    ],
+)
 def test_bad_floor(kw):
     with pytest.raises(ValueError, match="Floor"):
         Floor(**kw)

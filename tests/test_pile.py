@@ -6,7 +6,8 @@ import pytest
 
 from pilesim import PileFileError
 from pilesim.deposition import deposit
-from pilesim.pile import Pile, read_bank, restore, write_bank
+from pilesim.io import read_bank, read_pile, write_bank
+from pilesim.pile import Pile, restore
 
 
 @pytest.fixture(scope="module")
@@ -16,8 +17,8 @@ def piles():
 
 def test_round_trip_is_exact(piles, tmp_path):
     path = tmp_path / "one.parquet"
-    piles[0].to_parquet(path)
-    back = Pile.read_parquet(path)
+    write_bank([piles[0]], path)
+    back = read_pile(path)
     assert back.grains.equals(piles[0].grains)
     assert back.contacts.reset_index(drop=True).equals(piles[0].contacts.reset_index(drop=True))
     assert back.meta == piles[0].meta
@@ -28,15 +29,15 @@ def test_a_bank_holds_many_piles(piles, tmp_path):
     write_bank(piles, path)
     back = read_bank(path)
     assert [p.pile_id for p in back] == [0, 1, 2]
-    assert Pile.read_parquet(path, pile_id=2).grains.equals(piles[2].grains)
+    assert read_pile(path, pile_id=2).grains.equals(piles[2].grains)
     with pytest.raises(PileFileError, match="holds 3 piles"):
-        Pile.read_parquet(path)
+        read_pile(path)
 
 
 def test_damaged_and_foreign_files_are_named(tmp_path, piles):
     bad = tmp_path / "damaged.parquet"
     good = tmp_path / "good.parquet"
-    piles[0].to_parquet(good)
+    write_bank([piles[0]], good)
     bad.write_bytes(good.read_bytes()[:200])
     with pytest.raises(PileFileError, match="damaged.parquet"):
         read_bank(bad)
@@ -61,8 +62,8 @@ def test_writes_are_atomic(tmp_path, piles, monkeypatch):
 
 def test_restored_pile_stays_at_rest_because_the_springs_travel_with_it(piles, tmp_path):
     path = tmp_path / "p.parquet"
-    piles[1].to_parquet(path)
-    pile = Pile.read_parquet(path)
+    write_bank([piles[1]], path)
+    pile = read_pile(path)
     sim = restore(pile)
     before = sim.positions
     sim.run(10.0)

@@ -5,8 +5,7 @@ import pytest
 
 from pilesim import Params
 from pilesim import verification as v
-from pilesim.bench import fixture_path
-from pilesim.pile import Pile
+from pilesim.io import fixture_path, read_pile
 
 
 def test_every_extreme_case_meets_its_expectation():
@@ -35,7 +34,7 @@ def test_work_precision_errors_fall_with_dt():
 
 @pytest.fixture(scope="module")
 def leaves_out_table():
-    return v.leaves_out(Pile.read_parquet(fixture_path()), steps=3000, length_free_fall=10.0, seeds=2)
+    return v.leaves_out(read_pile(fixture_path()), steps=3000, length_free_fall=10.0, seeds=2)
 
 
 def test_skipping_work_changes_no_result(leaves_out_table):

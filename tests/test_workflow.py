@@ -82,7 +82,7 @@ def test_adding_piles_adds_only_the_new_chunks(project):
 
 
 def test_changing_physics_reruns_everything_downstream(project):
-    cfg = variant(project, "slippery", lambda c: c["params"].update(mu=0.5))
+    cfg = variant(project, "slippery", lambda c: c.setdefault("params", {}).update(mu=0.5))
     jobs = planned_jobs(project, cfg)
     assert jobs.get("deposit_chunk") == 4 and jobs.get("discharge_chunk") == 24
     assert all(jobs.get(f"figures_fig{n}") == 1 for n in range(1, 6))
@@ -104,7 +104,7 @@ def test_reruns_are_byte_identical(project):
 def test_bad_config_stops_before_any_job_naming_the_key(project):
     for name, edit, key in [
         ("typo", lambda c: c.update(lenghts=[10]), "lenghts"),
-        ("negative", lambda c: c["params"].update(kn=-5), "kn"),
+        ("negative", lambda c: c.setdefault("params", {}).update(kn=-5), "kn"),
         ("ragged", lambda c: c["piles"].update({10: 3}), "piles"),
     ]:
         proc = snakemake(project, "-n", "--configfile", variant(project, name, edit), check=False)
@@ -116,8 +116,14 @@ def test_bad_config_stops_before_any_job_naming_the_key(project):
 def test_verification_target_writes_its_tables_and_figures(project):
     snakemake(project, "--cores", "2", "verification", "--configfile", "config/test.yaml")
     out = project / "results" / "verification"
-    for name in ("work_precision", "statistical_accuracy", "critical_width_vs_piles", "stability", "extreme_cases",
-                 "leaves_out"):
+    for name in (
+        "work_precision",
+        "statistical_accuracy",
+        "critical_width_vs_piles",
+        "stability",
+        "extreme_cases",
+        "leaves_out",
+    ):
         assert (out / f"{name}.csv").stat().st_size > 100
     for name in ("work_precision", "statistical_accuracy", "critical_width_vs_piles"):
         assert (project / "figures" / "verification" / f"{name}.pdf").exists()
@@ -135,9 +141,25 @@ def test_report_has_the_figures_the_summary_and_the_configuration(project):
 def test_cost_model_predicts_the_paper_scale_from_this_run(project):
     import json
 
-    proc = subprocess.run(["python", "-m", "pilesim.cost", "--configfile", str(REPO / "config" / "paper.yaml"),
-                           "--results", "results", "--benchmarks", "benchmarks", "--cores", "128"],
-                          cwd=project, capture_output=True, text=True, timeout=300)
+    proc = subprocess.run(
+        [
+            "python",
+            "-m",
+            "pilesim.cost",
+            "--configfile",
+            str(REPO / "config" / "paper.yaml"),
+            "--results",
+            "results",
+            "--benchmarks",
+            "benchmarks",
+            "--cores",
+            "128",
+        ],
+        cwd=project,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     assert out["discharges"] == (10000 * 2 + 5000 * 2 + 1000) * 31

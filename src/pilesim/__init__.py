@@ -10,7 +10,17 @@ from .pile import Pile
 from .simulation import Simulation
 
 __all__ = [
-    "DepositionProtocol", "DischargeProtocol", "DischargeResult", "EquilibriumCriteria", "Floor", "Params", "Pile",
-    "PileFileError", "Simulation", "StabilityError", "deposit", "discharge",
+    "DepositionProtocol",
+    "DischargeProtocol",
+    "DischargeResult",
+    "EquilibriumCriteria",
+    "Floor",
+    "Params",
+    "Pile",
+    "PileFileError",
+    "Simulation",
+    "StabilityError",
+    "deposit",
+    "discharge",
 ]
 __version__ = "0.1.0"

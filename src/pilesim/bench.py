@@ -18,20 +18,14 @@ import platform
 import statistics
 import sys
 import time
-from importlib import resources
 
 from numba import njit
 
 from .core.forces import compute_forces
 from .core.neighbours import build_verlet_list
+from .io import fixture_path, read_pile, write_bank
 from .params import Floor, Params
 from .pile import Pile, restore
-
-FIXTURE = "bench_pile_L75.parquet"
-
-
-def fixture_path() -> str:
-    return str(resources.files("pilesim") / "data" / FIXTURE)
 
 
 def standard_scene(pile: Pile, params: Params, hole_width: float = 5.0):
@@ -50,40 +44,34 @@ def timed_run(pile: Pile, params: Params, steps: int, chunk: int = 1000) -> dict
         particle_steps += k * 0.5 * (n_before + sim.n)  # grains leave during a chunk
         done += k
     wall = time.perf_counter() - t0
-    return {"wall_s": wall, "particle_steps": particle_steps, "rebuilds": sim.rebuilds,
-            "final_grains": sim.n, "left_through_hole": sim.left_through_hole}
+    return {
+        "wall_s": wall,
+        "particle_steps": particle_steps,
+        "rebuilds": sim.rebuilds,
+        "final_grains": sim.n,
+        "left_through_hole": sim.left_through_hole,
+    }
 
 
 @njit(cache=True)
-def _repeat_forces(k, n, x, y, vx, vy, om, d, m, fx, fy, tq, nbr, spring, gamma, count, use_floor, present,
-                   x_left, spacing, floor_radius, wstart, wspring, scratch, kn, kt, mu, gcoef, clip, friction,
-                   gravity, max_overlap, info_i, info_f):
+def _repeat_forces(k, n, grains, verlet, boundary, law, run):
     for _ in range(k):
-        compute_forces(n, x, y, vx, vy, om, d, m, fx, fy, tq, nbr, spring, gamma, count, use_floor, present,
-                       x_left, spacing, floor_radius, wstart, wspring, scratch, kn, kt, mu, gcoef, clip, friction,
-                       gravity, 0.0, max_overlap, info_i, info_f)
+        compute_forces(n, grains, verlet, boundary, law, 0.0, run)
 
 
 @njit(cache=True)
-def _repeat_rebuild(k, n, x, y, d, m, skin, gcoef, head, nxt, nbr, spring, gamma, count, nbr2, spring2, gamma2,
-                    count2, xr, yr):
+def _repeat_rebuild(k, n, grains, verlet, gamma_coef):
     for _ in range(k):
-        build_verlet_list(n, x, y, d, m, skin, gcoef, head, nxt, nbr, spring, gamma, count, nbr2, spring2, gamma2,
-                          count2, xr, yr)
+        build_verlet_list(n, grains, verlet, gamma_coef)
 
 
 def _forces_args(sim):
-    p = sim.params
-    return (sim.n, sim._x, sim._y, sim._vx, sim._vy, sim._om, sim._d, sim._m, sim._fx, sim._fy, sim._tq,
-            sim._nbr, sim._spring, sim._gamma, sim._count, *sim._floor_args, sim._window_start,
-            sim._window_spring, sim._scratch, p.kn, p.kt, p.mu, sim._gamma_coef, p.clip_tensile, p.friction,
-            p.gravity, p.max_overlap, sim._info_i, sim._info_f)
+    return (sim.n, *sim.kernel_state)
 
 
 def _rebuild_args(sim):
-    return (sim.n, sim._x, sim._y, sim._d, sim._m, sim.params.skin, sim._gamma_coef, sim._cell_head,
-            sim._cell_next, sim._nbr, sim._spring, sim._gamma, sim._count, sim._nbr_new, sim._spring_new,
-            sim._gamma_new, sim._count_new, sim._x_ref, sim._y_ref)
+    grains, verlet, _, law, _ = sim.kernel_state
+    return (sim.n, grains, verlet, law.gamma_coef)
 
 
 def time_split(pile: Pile, params: Params, steps: int, total_wall: float, chunk: int = 1000, reps: int = 200) -> dict:
@@ -107,9 +95,91 @@ def time_split(pile: Pile, params: Params, steps: int, total_wall: float, chunk:
         rebuild_per_call.append(((time.perf_counter() - t0) / 20, sim.rebuilds - rebuilds_before))
     neighbours_s = sum(t * c for t, c in rebuild_per_call)
     integration_s = max(total_wall - forces_s - neighbours_s, 0.0)
-    return {"neighbours_s": neighbours_s, "forces_s": forces_s, "integration_s": integration_s,
-            "neighbours_frac": neighbours_s / total_wall, "forces_frac": forces_s / total_wall,
-            "integration_frac": integration_s / total_wall}
+    return {
+        "neighbours_s": neighbours_s,
+        "forces_s": forces_s,
+        "integration_s": integration_s,
+        "neighbours_frac": neighbours_s / total_wall,
+        "forces_frac": forces_s / total_wall,
+        "integration_frac": integration_s / total_wall,
+    }
+
+
+def cpu_model() -> str:
+    """The processor's model name (Linux), for quoting a timing with its machine."""
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def against(rev: str, pairs: int, steps: int, dt: float) -> dict:
+    """This tree's engine against the one at git revision ``rev``, run in turn
+    (old, new, old, new, ...) in one go, each in its own process with its
+    compile excluded: the median of each, and the median of the pairwise ratios."""
+    import subprocess
+    import tempfile
+    from pathlib import Path
+
+    here = Path(__file__).resolve().parents[2]
+    top = subprocess.run(["git", "rev-parse", "--show-toplevel"], cwd=here, capture_output=True, text=True)
+    if top.returncode != 0:
+        raise SystemExit("--against needs a git checkout of pilesim (the installed package has no history)")
+    repo = Path(top.stdout.strip())
+    with tempfile.TemporaryDirectory(prefix="pilesim-bench-") as tmp:
+        old = Path(tmp) / "old"
+        subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", "-q", str(old), rev], check=True)
+        try:
+            commits = {}
+            for label, tree in (("old", old), ("new", repo)):
+                commits[label] = subprocess.run(
+                    ["git", "-C", str(tree), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
+                ).stdout.strip()
+            cmd = [
+                sys.executable,
+                "-m",
+                "pilesim.bench",
+                "--runs",
+                "1",
+                "--no-split",
+                "--steps",
+                str(steps),
+                "--dt",
+                str(dt),
+            ]
+            rates: dict[str, list[float]] = {"old": [], "new": []}
+            for _ in range(pairs):
+                for label, tree in (("old", old), ("new", repo)):
+                    env = {**os.environ, "PYTHONPATH": str(tree / "src")}
+                    out = subprocess.run(cmd, env=env, cwd=tree, capture_output=True, text=True, check=True)
+                    rates[label].append(json.loads(out.stdout)["particle_steps_per_s"])
+        finally:
+            subprocess.run(["git", "-C", str(repo), "worktree", "remove", "--force", str(old)], check=False)
+    ratios = [n / o for n, o in zip(rates["new"], rates["old"])]
+    return {
+        "benchmark": "standard_scene_L75_w5, new against old",
+        "old": {
+            "revision": rev,
+            "commit": commits["old"],
+            "particle_steps_per_s": statistics.median(rates["old"]),
+            "runs": rates["old"],
+        },
+        "new": {
+            "commit": commits["new"] + " (+ working tree)",
+            "particle_steps_per_s": statistics.median(rates["new"]),
+            "runs": rates["new"],
+        },
+        "ratio_new_over_old_median": statistics.median(ratios),
+        "ratio_new_over_old_runs": ratios,
+        "pairs": pairs,
+        "steps": steps,
+        "dt": dt,
+        "cpu": cpu_model(),
+        "cpus": os.cpu_count(),
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -120,12 +190,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--skin", type=float, default=None, help="Verlet skin (default: Params default)")
     ap.add_argument("--no-split", action="store_true", help="skip the instrumented time-split pass")
     ap.add_argument("--rebuild-fixture", action="store_true", help="deposit the L = 75 fixture pile again")
+    ap.add_argument("--against", metavar="REV", help="compare with the engine at git revision REV, run in turn")
+    ap.add_argument("--pairs", type=int, default=5, help="with --against: old/new pairs")
     args = ap.parse_args(argv)
+    if args.against:
+        json.dump(against(args.against, args.pairs, args.steps, args.dt), sys.stdout)
+        sys.stdout.write("\n")
+        return 0
     if args.rebuild_fixture:
         from .deposition import deposit
 
-        deposit(75.0, seed=1).to_parquet(fixture_path())
-    pile = Pile.read_parquet(fixture_path())
+        write_bank([deposit(75.0, seed=1)], fixture_path())
+    pile = read_pile(fixture_path())
     params = Params(dt=args.dt) if args.skin is None else Params(dt=args.dt, skin=args.skin)
 
     t0 = time.perf_counter()
@@ -153,6 +229,7 @@ def main(argv: list[str] | None = None) -> int:
         "runs": args.runs,
         "python": platform.python_version(),
         "machine": platform.machine(),
+        "cpu": cpu_model(),
         "cpus": os.cpu_count(),
     }
     if not args.no_split:

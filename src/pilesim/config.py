@@ -1,16 +1,71 @@
-"""From a workflow configuration (plain dicts) to typed parameters, and the
-naming helpers the rules share.  Validation here complements the JSON schema:
-it runs the same checks as the typed objects, so a bad value stops the run
-before any job with a message naming the key."""
+"""From a workflow configuration (plain dicts) to typed values, and the naming
+helpers the rules share.
+
+Every default has one source: the dataclass that uses it (``Params``,
+``DepositionProtocol``, ``DischargeProtocol``, and below ``StatisticsSettings``,
+the figure settings and ``VerificationSettings``).  The JSON schema checks types
+and ranges only; ``config/config.yaml`` states the study's own choices;
+:func:`resolve` fills in the rest, and the workflow reads only the resolved
+configuration (recorded as ``results/config_used.yaml``).  Its dicts have
+sorted keys, so that the same values always have the same spelling.
+"""
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from dataclasses import dataclass, field
 from typing import Any
 
+from .analysis import fits, statistics
 from .deposition import DepositionProtocol
 from .discharge import DischargeProtocol
 from .params import Params
+from .verification.settings import VerificationSettings
+
+
+@dataclass(frozen=True)
+class StatisticsSettings:
+    """Bootstrap replicates and confidence of every interval; the peak model and
+    fit window of sigma_h(w)."""
+
+    bootstrap: int = statistics.BOOTSTRAP_REPLICATES
+    confidence: float = statistics.CONFIDENCE
+    peak: str = fits.PEAK_MODEL
+    peak_window: float | None = fits.PEAK_WINDOW
+
+    def __post_init__(self) -> None:
+        if self.peak not in fits.PEAKS:
+            raise ValueError(f"peak must be one of {sorted(fits.PEAKS)}, got {self.peak!r}")
+
+
+@dataclass(frozen=True)
+class Fig1Settings:
+    """The pile shown before and after discharges at ``widths`` (the paper: L = 75, w = 2.2, 4.2, 5.2)."""
+
+    length: float = 75.0
+    widths: tuple[float, ...] = (2.2, 4.2, 5.2)
+    pile: int = 0
+    style: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Fig2Settings:
+    """F(s) at ``length`` for ``widths`` (None: every width run)."""
+
+    length: float = 75.0
+    widths: tuple[float, ...] | None = None
+    style: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class FigureStyle:
+    """Figs 3-5: matplotlib rcParams for that figure only."""
+
+    style: dict = field(default_factory=dict)
+
+
+FIGURES = {"fig1": Fig1Settings, "fig2": Fig2Settings, "fig3": FigureStyle, "fig4": FigureStyle, "fig5": FigureStyle}
 
 
 def format_width(w: float) -> str:
@@ -25,7 +80,7 @@ def format_length(length: float) -> str:
 
 def width_grid(widths: dict[str, float]) -> list[float]:
     """min, min + step, ..., max (max included when on the grid)."""
-    lo, hi, step = float(widths["min"]), float(widths["max"]), float(widths.get("step", 1.0))
+    lo, hi, step = float(widths["min"]), float(widths["max"]), float(widths["step"])
     if step <= 0 or hi < lo:
         raise ValueError("widths: need step > 0 and max >= min")
     count = int(math.floor((hi - lo) / step + 1e-9)) + 1
@@ -57,26 +112,65 @@ def make_discharge(values: dict[str, Any] | None) -> DischargeProtocol:
     return DischargeProtocol.from_dict(dict(values or {}))
 
 
-def check_config(config: dict[str, Any]) -> None:
-    """Everything the schema cannot say; raises ValueError naming the key."""
-    def named(key, fn, *args):
-        try:
-            return fn(*args)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"config key '{key}': {exc}") from exc
+def _settings(cls, values: dict[str, Any] | None):
+    values = dict(values or {})
+    unknown = set(values) - {f.name for f in dataclasses.fields(cls)}
+    if unknown:
+        raise ValueError(f"unknown key(s) {sorted(unknown)}")
+    for f in dataclasses.fields(cls):  # lists from YAML are tuples in the settings
+        if isinstance(values.get(f.name), list):
+            values[f.name] = tuple(values[f.name])
+    return cls(**values)
 
-    named("params", make_params, config.get("params"))
-    named("deposition", make_deposition, config.get("deposition"))
-    named("discharge", make_discharge, config.get("discharge"))
-    named("widths", width_grid, config["widths"])
+
+def _plain(value):
+    """Sorted-key dicts and lists of plain values: one spelling per configuration."""
+    if dataclasses.is_dataclass(value):
+        value = dataclasses.asdict(value)
+    if isinstance(value, dict):
+        return {str(k): _plain(value[k]) for k in sorted(value, key=str)}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _named(key, fn, *args):
+    try:
+        return fn(*args)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"config key '{key}': {exc}") from exc
+
+
+def resolve(config: dict[str, Any]) -> dict[str, Any]:
+    """The whole configuration with every default filled in from its one source."""
+    out = {k: config[k] for k in ("lengths", "widths", "piles", "chunk_size", "seed")}
+    out["params"] = _named("params", make_params, config.get("params"))
+    out["deposition"] = _named("deposition", make_deposition, config.get("deposition"))
+    out["discharge"] = _named("discharge", make_discharge, config.get("discharge"))
+    out["statistics"] = _named("statistics", _settings, StatisticsSettings, config.get("statistics"))
+    out["verification"] = _named("verification", _settings, VerificationSettings, config.get("verification"))
+    figures = config.get("figures") or {}
+    out["figures"] = {
+        name: _named(f"figures.{name}", _settings, cls, figures.get(name)) for name, cls in FIGURES.items()
+    }
+    return _plain(out)
+
+
+def check_config(config: dict[str, Any]) -> dict[str, Any]:
+    """Everything the schema cannot say; raises ValueError naming the key.  Returns the resolved configuration."""
+    resolved = resolve(config)
+    _named("widths", width_grid, config["widths"])
     chunk = int(config["chunk_size"])
     for length in config["lengths"]:
         if not (math.isfinite(float(length)) and float(length) > 0):
             raise ValueError(f"config key 'lengths': L must be > 0, got {length!r}")
-        n = named("piles", piles_for, config, length)
+        n = _named("piles", piles_for, config, length)
         if n % chunk:
-            raise ValueError(f"config key 'piles': {n} piles for L = {length:g} is not a multiple of chunk_size = "
-                             f"{chunk} (whole chunks keep existing piles unchanged when piles are added)")
+            raise ValueError(
+                f"config key 'piles': {n} piles for L = {length:g} is not a multiple of chunk_size = "
+                f"{chunk} (whole chunks keep existing piles unchanged when piles are added)"
+            )
     names = [format_width(w) for w in width_grid(config["widths"])]
     if len(set(names)) != len(names):
         raise ValueError("config key 'widths': the step is finer than 1e-4, widths would share a name")
+    return resolved

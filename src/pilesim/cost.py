@@ -25,7 +25,7 @@ import pandas as pd
 import yaml
 
 from .config import pile_chunks, piles_for, width_grid
-from .pipeline import read_tables
+from .io import read_tables
 
 
 def _power_law(x, y):
@@ -42,8 +42,15 @@ def _benchmarks(directory: Path, pattern: str) -> pd.DataFrame:
     rows = []
     for path in glob.glob(str(directory / pattern)):
         t = pd.read_csv(path, sep="\t")
-        rows.append({"file": os.path.basename(path), "s": float(t["s"].iloc[0]),
-                     "max_rss": float(t["max_rss"].iloc[0]) if "max_rss" in t and str(t["max_rss"].iloc[0]) != "-" else np.nan})
+        rows.append(
+            {
+                "file": os.path.basename(path),
+                "s": float(t["s"].iloc[0]),
+                "max_rss": float(t["max_rss"].iloc[0])
+                if "max_rss" in t and str(t["max_rss"].iloc[0]) != "-"
+                else np.nan,
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -65,8 +72,10 @@ class Calibration:
         dep = _benchmarks(benchmarks, "deposit/L*_chunk*.tsv")
         dis = _benchmarks(benchmarks, "discharge/L*_w*_chunk*.tsv")
         self.overhead = self._overhead(dep, dis)
-        self.peak_rss_mb = {"deposit_chunk": float(dep["max_rss"].max()) if len(dep) else np.nan,
-                            "discharge_chunk": float(dis["max_rss"].max()) if len(dis) else np.nan}
+        self.peak_rss_mb = {
+            "deposit_chunk": float(dep["max_rss"].max()) if len(dep) else np.nan,
+            "discharge_chunk": float(dis["max_rss"].max()) if len(dis) else np.nan,
+        }
         bank_bytes = sum(f.stat().st_size for f in results.glob("L*/piles/chunk*.parquet"))
         self.bank_bytes_per_grain = bank_bytes / max(int(self.banks["N"].sum()), 1)
         rows = len(self.discharges)
@@ -84,7 +93,9 @@ class Calibration:
         for _, r in dis.iterrows():
             m = re.match(r"L([\d.]+)_w([\d.]+)_chunk(\d+)\.tsv", r["file"])
             if m:
-                d = self.discharges[(self.discharges["L"] == float(m.group(1))) & (self.discharges["w"] == float(m.group(2)))]
+                d = self.discharges[
+                    (self.discharges["L"] == float(m.group(1))) & (self.discharges["w"] == float(m.group(2)))
+                ]
                 extra.append(r["s"] - d["wall_s"].mean() * self._chunk_piles(m.group(1), m.group(3)))
         return max(float(np.median(extra)), 0.0) if extra else 2.0
 
@@ -131,19 +142,35 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) ->
         bank_bytes += n_piles * grains * cal.bank_bytes_per_grain
         rows += n_piles * len(widths)
         jobs += chunks * (1 + len(widths))
-        per_length.append({"L": length, "piles": n_piles, "chunks": chunks, "grains_per_pile": grains,
-                           "deposit_core_h": dep / 3600, "discharge_core_h": dis / 3600,
-                           "deposit_chunk_min": (size * cal.deposit_per_pile(length) + cal.overhead) / 60,
-                           "discharge_chunk_min_max": max(dis_chunk) / 60})
+        per_length.append(
+            {
+                "L": length,
+                "piles": n_piles,
+                "chunks": chunks,
+                "grains_per_pile": grains,
+                "deposit_core_h": dep / 3600,
+                "discharge_core_h": dis / 3600,
+                "deposit_chunk_min": (size * cal.deposit_per_pile(length) + cal.overhead) / 60,
+                "discharge_chunk_min_max": max(dis_chunk) / 60,
+            }
+        )
     critical_path = longest_deposit + longest_group
     # cluster resources for the profile: the longest job of each kind with a 3x margin,
     # twice the largest peak memory measured (minutes, MB)
     longest_dis_chunk = max(p["discharge_chunk_min_max"] for p in per_length)
     suggested = {
-        "deposit_chunk": {"runtime": int(math.ceil(3 * max(p["deposit_chunk_min"] for p in per_length))),
-                          "mem_mb": int(math.ceil(2 * cal.peak_rss_mb["deposit_chunk"])) if np.isfinite(cal.peak_rss_mb["deposit_chunk"]) else 2000},
-        "discharge_chunk": {"runtime": int(math.ceil(3 * longest_dis_chunk)),
-                            "mem_mb": int(math.ceil(2 * cal.peak_rss_mb["discharge_chunk"])) if np.isfinite(cal.peak_rss_mb["discharge_chunk"]) else 1000},
+        "deposit_chunk": {
+            "runtime": int(math.ceil(3 * max(p["deposit_chunk_min"] for p in per_length))),
+            "mem_mb": int(math.ceil(2 * cal.peak_rss_mb["deposit_chunk"]))
+            if np.isfinite(cal.peak_rss_mb["deposit_chunk"])
+            else 2000,
+        },
+        "discharge_chunk": {
+            "runtime": int(math.ceil(3 * longest_dis_chunk)),
+            "mem_mb": int(math.ceil(2 * cal.peak_rss_mb["discharge_chunk"]))
+            if np.isfinite(cal.peak_rss_mb["discharge_chunk"])
+            else 1000,
+        },
     }
     return {
         "core_hours": core_s / 3600,
@@ -156,10 +183,15 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) ->
         "results_GB": rows * cal.result_bytes_per_row / 1e9,
         "per_length": per_length,
         "suggested_set_resources": suggested,
-        "calibration": {"deposit_cost_exponent": cal.deposit_exponent, "grains_exponent": cal.grains_exponent,
-                        "job_overhead_s": cal.overhead, "bank_bytes_per_grain": cal.bank_bytes_per_grain,
-                        "result_bytes_per_row": cal.result_bytes_per_row, "peak_rss_MB": cal.peak_rss_mb,
-                        "lengths": sorted(cal.banks["L"].unique().tolist())},
+        "calibration": {
+            "deposit_cost_exponent": cal.deposit_exponent,
+            "grains_exponent": cal.grains_exponent,
+            "job_overhead_s": cal.overhead,
+            "bank_bytes_per_grain": cal.bank_bytes_per_grain,
+            "result_bytes_per_row": cal.result_bytes_per_row,
+            "peak_rss_MB": cal.peak_rss_mb,
+            "lengths": sorted(cal.banks["L"].unique().tolist()),
+        },
     }
 
 
@@ -169,7 +201,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--results", default="results", help="results/ of the calibration run")
     ap.add_argument("--benchmarks", default="benchmarks", help="benchmarks/ of the calibration run")
     ap.add_argument("--cores", type=int, default=256, help="P: cores available at once")
-    ap.add_argument("--group-size", type=int, default=20, help="discharge chunks per cluster job (profile group-components)")
+    ap.add_argument(
+        "--group-size", type=int, default=20, help="discharge chunks per cluster job (profile group-components)"
+    )
     args = ap.parse_args(argv)
     with open(args.configfile) as fh:
         config = yaml.safe_load(fh)

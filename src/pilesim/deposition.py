@@ -1,4 +1,4 @@
-"""Preparing a pile (MODEL.md, "Preparing a pile"): layered rain, its stop rule,
+"""Preparing a pile (docs/model.md, "Preparing a pile"): layered rain, its stop rule,
 relaxation to static equilibrium.
 
 Grains in free fall touch nothing and their motion is exact, so a released
@@ -29,7 +29,7 @@ class DepositionProtocol:
 
     ``grains_per_layer`` None: round(L / 2) (half the floor covered);
     ``layer_interval`` None: 1/f = sqrt(2 d_max / g), one d_max of fall from rest;
-    ``release_height`` None: L (MODEL.md).  A layer is never released less
+    ``release_height`` None: L (docs/model.md).  A layer is never released less
     than one d_max above the top of every grain present (only a floor a few
     grains long ever meets that rule: at the paper's L everything is below L
     when a layer is released).  Raining stops when the mean heap count of the
@@ -72,7 +72,7 @@ class DepositionProtocol:
         return dataclasses.asdict(self)
 
     @classmethod
-    def from_dict(cls, values: dict) -> "DepositionProtocol":
+    def from_dict(cls, values: dict) -> DepositionProtocol:
         return protocol_from_dict(cls, values)
 
 
@@ -81,7 +81,9 @@ def pile_rng(seed: int, length: float, pile_id: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence([int(seed), int(round(length * 1000)), int(pile_id)]))
 
 
-def draw_layer(rng: np.random.Generator, length: float, count: int, d_min: float, d_max: float) -> tuple[np.ndarray, np.ndarray]:
+def draw_layer(
+    rng: np.random.Generator, length: float, count: int, d_min: float, d_max: float
+) -> tuple[np.ndarray, np.ndarray]:
     """``count`` diameters uniform in [d_min, d_max] at random non-overlapping x in [-L/2, L/2]."""
     xs: list[float] = []
     ds: list[float] = []
@@ -98,16 +100,22 @@ def draw_layer(rng: np.random.Generator, length: float, count: int, d_min: float
 
 def _airborne(sim: Simulation) -> np.ndarray:
     """Grains still in exact free fall: nothing ever pushed them sideways or spun them."""
-    n = sim.n
-    return (sim._vx[:n] == 0.0) & (sim._om[:n] == 0.0) & (sim._vy[:n] < 0.0)
+    v = sim.velocities
+    return (v[:, 0] == 0.0) & (sim.spins == 0.0) & (v[:, 1] < 0.0)
 
 
 def heap_count(sim: Simulation) -> int:
     return int(np.count_nonzero(~_airborne(sim)))
 
 
-def deposit(length: float, seed: int, params: Params | None = None, protocol: DepositionProtocol | None = None,
-            *, pile_id: int = 0, progress=None) -> Pile:
+def deposit(
+    length: float,
+    seed: int,
+    params: Params | None = None,
+    protocol: DepositionProtocol | None = None,
+    *,
+    pile_id: int = 0,
+) -> Pile:
     """Rain a pile on a floor of length L and relax it to static equilibrium."""
     if isinstance(length, bool) or not isinstance(length, (int, float)) or not math.isfinite(length) or length <= 0:
         raise ValueError(f"L must be a finite number > 0, got {length!r}")
@@ -121,8 +129,14 @@ def deposit(length: float, seed: int, params: Params | None = None, protocol: De
     height = protocol.release_height or float(length)
     max_layers = protocol.max_layers or int(math.ceil(4 * length))
     floor = Floor(length)
-    sim = Simulation(np.zeros((0, 2)), np.zeros(0), params=params, floor=floor,
-                     name=f"deposit L={length:g} seed={seed} pile={pile_id}", capacity=4 * per_layer)
+    sim = Simulation(
+        np.zeros((0, 2)),
+        np.zeros(0),
+        params=params,
+        floor=floor,
+        name=f"deposit L={length:g} seed={seed} pile={pile_id}",
+        capacity=4 * per_layer,
+    )
 
     pending = _Pending()
     skipped = [0.0]  # grain-steps of free fall not simulated
@@ -144,8 +158,6 @@ def deposit(length: float, seed: int, params: Params | None = None, protocol: De
             release = max(height, _top_of_everything(sim, pending, g) + params.diameter_max)
             pending.add(np.full(x.size, layers * interval), x, d, np.full(x.size, release))
             layers += 1
-            if progress and layers % 10 == 0:
-                progress(layers, sim)
             continue
         _insert_due(sim, pending, g, protocol, skipped)
         horizon = sim.time + protocol.insert_interval
@@ -156,16 +168,33 @@ def deposit(length: float, seed: int, params: Params | None = None, protocol: De
     rain_steps, rain_time = sim.steps_done, sim.time
     reached, figures = relax(sim, protocol.equilibrium)
     if not reached:
-        warnings.warn(f"deposit L={length:g} seed={seed} pile={pile_id}: no static equilibrium within "
-                      f"{protocol.equilibrium.max_time:g} time units; recorded with equilibrium=false", RuntimeWarning)
+        warnings.warn(
+            f"deposit L={length:g} seed={seed} pile={pile_id}: no static equilibrium within "
+            f"{protocol.equilibrium.max_time:g} time units; recorded with equilibrium=false",
+            RuntimeWarning,
+            stacklevel=2,
+        )
     meta = {
-        "L": float(length), "seed": int(seed), "pile_id": int(pile_id),
-        "params": params.to_dict(), "protocol": protocol.to_dict(),
-        "layers": layers, "grains_per_layer": per_layer, "rain_stop": stop_reason,
-        "heap_counts": counts, "rain_steps": int(rain_steps), "rain_time": float(rain_time),
-        "steps": int(sim.steps_done), "time": float(sim.time), "dt": float(sim.dt),
-        "wall_s": time.perf_counter() - wall0, "equilibrium": bool(reached), "equilibrium_figures": figures,
-        "left_over_sides": sim.left_over_sides, "n": sim.n, "free_fall_steps_skipped": float(skipped[0]),
+        "L": float(length),
+        "seed": int(seed),
+        "pile_id": int(pile_id),
+        "params": params.to_dict(),
+        "protocol": protocol.to_dict(),
+        "layers": layers,
+        "grains_per_layer": per_layer,
+        "rain_stop": stop_reason,
+        "heap_counts": counts,
+        "rain_steps": int(rain_steps),
+        "rain_time": float(rain_time),
+        "steps": int(sim.steps_done),
+        "time": float(sim.time),
+        "dt": float(sim.dt),
+        "wall_s": time.perf_counter() - wall0,
+        "equilibrium": bool(reached),
+        "equilibrium_figures": figures,
+        "left_over_sides": sim.left_over_sides,
+        "n": sim.n,
+        "free_fall_steps_skipped": float(skipped[0]),
         "grain_steps": sim.grain_steps,
     }
     return Pile.from_simulation(sim, meta)
@@ -176,7 +205,7 @@ def _stationary(counts: list[int], protocol: DepositionProtocol) -> bool:
     if len(counts) < 2 * w:
         return False
     last = float(np.mean(counts[-w:]))
-    before = float(np.mean(counts[-2 * w:-w]))
+    before = float(np.mean(counts[-2 * w : -w]))
     return abs(last - before) <= protocol.stationary_tolerance * max(last, 1.0)
 
 
@@ -206,15 +235,14 @@ class _Pending:
 
 def _heap_top(sim: Simulation) -> float:
     """Top of the highest grain that is not in free fall (the floor's top if none)."""
-    n = sim.n
     landed = ~_airborne(sim)
-    return float(np.max(sim._y[:n][landed] + 0.5 * sim._d[:n][landed])) if np.any(landed) else 0.05
+    top = sim.positions[:, 1] + 0.5 * sim.diameters
+    return float(np.max(top[landed])) if np.any(landed) else 0.05
 
 
 def _top_of_everything(sim: Simulation, pending: _Pending, g: float) -> float:
     """Highest grain top, simulated or still pending in free fall."""
-    n = sim.n
-    top = float(np.max(sim._y[:n] + 0.5 * sim._d[:n])) if n else 0.05
+    top = float(np.max(sim.positions[:, 1] + 0.5 * sim.diameters)) if sim.n else 0.05
     if pending.size:
         tau = sim.time - pending.t
         top = max(top, float(np.max(pending.h - 0.5 * g * tau * tau + 0.5 * pending.d)))

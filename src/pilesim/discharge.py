@@ -1,4 +1,4 @@
-"""Discharge (MODEL.md, "Discharge"): open the hole in a copy of a bank pile,
+"""Discharge (docs/model.md, "Discharge"): open the hole in a copy of a bank pile,
 run to static equilibrium, measure what the figures need."""
 
 from __future__ import annotations
@@ -21,7 +21,11 @@ from .pile import Pile, restore
 #: measured on L = 50 and 75 piles for w = 1..7, s is identical and h agrees
 #: to 1e-3 with thresholds ten to a hundred times stricter, at 25 % less cost.
 DISCHARGE_EQUILIBRIUM = EquilibriumCriteria(
-    force_tolerance=1e-3, kinetic_tolerance=1e-8, weight_tolerance=1e-3, check_interval=0.5, confirmations=2,
+    force_tolerance=1e-3,
+    kinetic_tolerance=1e-8,
+    weight_tolerance=1e-3,
+    check_interval=0.5,
+    confirmations=2,
     max_time=1500.0,
 )
 
@@ -29,16 +33,18 @@ DISCHARGE_EQUILIBRIUM = EquilibriumCriteria(
 @dataclass(frozen=True)
 class DischargeProtocol:
     """How a discharge is run and judged: ``equilibrium`` thresholds and cap;
-    ``detect_arch`` (the arch is only needed by Fig. 1 and the arch statistics)."""
+    ``detect_arch``: look for the blocking arch in the final state.  Off by
+    default, in the library as in the workflow, so that a library call costs
+    what a workflow job costs; Fig. 1 asks for it explicitly."""
 
     equilibrium: EquilibriumCriteria = field(default_factory=lambda: DISCHARGE_EQUILIBRIUM)
-    detect_arch: bool = True
+    detect_arch: bool = False
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
 
     @classmethod
-    def from_dict(cls, values: dict) -> "DischargeProtocol":
+    def from_dict(cls, values: dict) -> DischargeProtocol:
         return protocol_from_dict(cls, values)
 
 
@@ -71,11 +77,19 @@ class DischargeResult:
     def row(self) -> dict:
         """The tidy table row of this realisation."""
         return {
-            "pile_id": self.pile_id, "L": self.length, "w": self.hole_width,
-            "avalanche_size": self.avalanche_size, "side_losses": self.side_losses,
-            "centre_height": self.centre_height, "centre_height_over_L": self.centre_height_over_length,
-            "remaining": len(self.grains), "arch_size": 0 if self.arch is None else len(self.arch),
-            "steps": self.steps, "duration": self.duration, "stopped_by": self.stopped_by, "wall_s": self.wall_s,
+            "pile_id": self.pile_id,
+            "L": self.length,
+            "w": self.hole_width,
+            "avalanche_size": self.avalanche_size,
+            "side_losses": self.side_losses,
+            "centre_height": self.centre_height,
+            "centre_height_over_L": self.centre_height_over_length,
+            "remaining": len(self.grains),
+            "arch_size": 0 if self.arch is None else len(self.arch),
+            "steps": self.steps,
+            "duration": self.duration,
+            "stopped_by": self.stopped_by,
+            "wall_s": self.wall_s,
         }
 
 
@@ -94,7 +108,9 @@ def _check_width(w) -> float:
     return float(w)
 
 
-def discharge(pile: Pile, w: float, params: Params | None = None, protocol: DischargeProtocol | None = None) -> DischargeResult:
+def discharge(
+    pile: Pile, w: float, params: Params | None = None, protocol: DischargeProtocol | None = None
+) -> DischargeResult:
     """Open a hole of width ``w`` at x = 0 under a fresh copy of ``pile`` and run to equilibrium."""
     w = _check_width(w)
     protocol = protocol or DischargeProtocol()
@@ -108,14 +124,22 @@ def discharge(pile: Pile, w: float, params: Params | None = None, protocol: Disc
     arch = None
     if protocol.detect_arch and w > 0 and sim.n:
         c = sim.contacts()
-        local = blocking_arch(pos[:, 0], pos[:, 1], c["pair_i"], c["pair_j"], c["floor_i"],
-                              floor.site_x()[c["floor_site"]], w)
+        local = blocking_arch(
+            pos[:, 0], pos[:, 1], c["pair_i"], c["pair_j"], c["floor_i"], floor.site_x()[c["floor_site"]], w
+        )
         arch = None if local is None else ids[local]
     grains = pd.DataFrame({"grain": ids, "x": pos[:, 0], "y": pos[:, 1], "d": d})
     return DischargeResult(
-        length=pile.length, hole_width=w, pile_id=pile.pile_id,
-        avalanche_size=sim.left_through_hole, side_losses=sim.left_over_sides,
-        centre_height=centre_height(pos[:, 0], pos[:, 1], d), steps=sim.steps_done, duration=sim.time,
-        stopped_by="equilibrium" if reached else "cap", arch=arch, grains=grains,
+        length=pile.length,
+        hole_width=w,
+        pile_id=pile.pile_id,
+        avalanche_size=sim.left_through_hole,
+        side_losses=sim.left_over_sides,
+        centre_height=centre_height(pos[:, 0], pos[:, 1], d),
+        steps=sim.steps_done,
+        duration=sim.time,
+        stopped_by="equilibrium" if reached else "cap",
+        arch=arch,
+        grains=grains,
         wall_s=time.perf_counter() - wall0,
     )

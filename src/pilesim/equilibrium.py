@@ -1,4 +1,4 @@
-"""Static equilibrium (MODEL.md): all four criteria at once.
+"""Static equilibrium (docs/model.md): all four criteria at once.
 
 1. mechanical stability: every grain's net force (gravity included) below
    ``force_tolerance`` (in m_max g);
@@ -45,11 +45,14 @@ class EquilibriumCriteria:
         if self.check_interval <= 0 or self.max_time <= 0 or self.confirmations < 1:
             raise ValueError("EquilibriumCriteria.check_interval, max_time and confirmations must be > 0")
 
-    def scaled(self, factor: float) -> "EquilibriumCriteria":
+    def scaled(self, factor: float) -> EquilibriumCriteria:
         """The same criteria with the force, kinetic and weight thresholds multiplied by ``factor``."""
-        return dataclasses.replace(self, force_tolerance=self.force_tolerance * factor,
-                                   kinetic_tolerance=self.kinetic_tolerance * factor,
-                                   weight_tolerance=self.weight_tolerance * factor)
+        return dataclasses.replace(
+            self,
+            force_tolerance=self.force_tolerance * factor,
+            kinetic_tolerance=self.kinetic_tolerance * factor,
+            weight_tolerance=self.weight_tolerance * factor,
+        )
 
 
 def protocol_from_dict(cls, values: dict):

@@ -1,4 +1,4 @@
-"""Physical and numerical parameters (MODEL.md), their validation and the time step."""
+"""Physical and numerical parameters (docs/model.md), their validation and the time step."""
 
 from __future__ import annotations
 
@@ -7,12 +7,12 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-FLOOR_GRAIN_DIAMETER = 0.1  # d/10, the substrate of MODEL.md
+FLOOR_GRAIN_DIAMETER = 0.1  # d/10, the substrate of docs/model.md
 
 
 @dataclass(frozen=True)
 class Params:
-    """Contact law and numerics, in the units of MODEL.md (d = 1, g = 1, m_max = 1).
+    """Contact law and numerics, in the units of docs/model.md (d = 1, g = 1, m_max = 1).
 
     Physics (paper defaults): ``kn`` normal stiffness, ``kt`` tangential
     stiffness, ``mu`` Coulomb friction, ``damping_ratio`` (gamma =
@@ -63,7 +63,9 @@ class Params:
         if self.max_overlap >= 0.3:
             # the floor-spring window (core.floor.FLOOR_WINDOW) is sized for overlaps below 0.3 d
             raise ValueError(f"Params.max_overlap must be < 0.3, got {self.max_overlap!r}")
-        if self.dt is not None and (not isinstance(self.dt, (int, float)) or not math.isfinite(self.dt) or self.dt <= 0):
+        if self.dt is not None and (
+            not isinstance(self.dt, (int, float)) or not math.isfinite(self.dt) or self.dt <= 0
+        ):
             raise ValueError(f"Params.dt must be None or a finite number > 0, got {self.dt!r}")
 
     @property
@@ -101,14 +103,14 @@ class Params:
     def time_step(self, lightest_mass: float | None = None) -> float:
         return self.dt_safety * self.stability_bound(lightest_mass) if self.dt is None else float(self.dt)
 
-    def replace(self, **changes: Any) -> "Params":
+    def replace(self, **changes: Any) -> Params:
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
 
     @classmethod
-    def from_dict(cls, values: dict[str, Any]) -> "Params":
+    def from_dict(cls, values: dict[str, Any]) -> Params:
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = set(values) - known
         if unknown:
@@ -157,6 +159,3 @@ class Floor:
 
         # a tolerance so that a site exactly on the hole's edge stays, whatever the rounding
         return (np.abs(self.site_x()) >= 0.5 * self.hole_width - 1e-9).astype(np.uint8)
-
-    def with_hole(self, hole_width: float) -> "Floor":
-        return dataclasses.replace(self, hole_width=hole_width)

@@ -3,11 +3,10 @@ files out (written atomically).  The scripts only unpack ``snakemake``."""
 
 from __future__ import annotations
 
-import json
 import logging
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 import pandas as pd
@@ -16,7 +15,19 @@ from .analysis import fits, statistics
 from .config import make_deposition, make_discharge, make_params
 from .deposition import deposit
 from .discharge import discharge
-from .pile import atomic_write, read_bank, write_bank
+from .io import (
+    fixture_path,
+    read_bank,
+    read_json,
+    read_pile,
+    read_table,
+    read_tables,
+    write_bank,
+    write_csv,
+    write_json,
+    write_table,
+    write_text,
+)
 
 log = logging.getLogger("pilesim")
 
@@ -25,24 +36,6 @@ def setup_logging(path: str | None) -> None:
     handlers = [logging.FileHandler(path, mode="w")] if path else [logging.StreamHandler()]
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s", handlers=handlers, force=True)
     logging.captureWarnings(True)
-
-
-def write_table(df: pd.DataFrame, path: str | Path) -> None:
-    atomic_write(path, lambda tmp: df.to_parquet(tmp, index=False, compression="zstd"))
-
-
-def read_tables(paths) -> pd.DataFrame:
-    """The parquet tables at ``paths``, one after the other."""
-    return pd.concat([pd.read_parquet(p) for p in paths], ignore_index=True)
-
-
-def write_json(obj, path: str | Path) -> None:
-    def dump(tmp):
-        with open(tmp, "w") as fh:
-            json.dump(obj, fh, indent=2, sort_keys=True)
-            fh.write("\n")
-
-    atomic_write(path, dump)
 
 
 def compile_kernels(out: str) -> None:
@@ -62,8 +55,17 @@ def deposit_chunk(length: float, seed: int, pile_ids: Sequence[int], physics: di
         pile = deposit(length, seed, params, proto, pile_id=int(k))
         piles.append(pile)
         m = pile.meta
-        log.info("L=%g pile %d: N=%d, %d layers, %d steps, %.1f s -- piles done %d/%d", length, k, pile.n,
-                 m["layers"], m["steps"], m["wall_s"], done, len(pile_ids))
+        log.info(
+            "L=%g pile %d: N=%d, %d layers, %d steps, %.1f s -- piles done %d/%d",
+            length,
+            k,
+            pile.n,
+            m["layers"],
+            m["steps"],
+            m["wall_s"],
+            done,
+            len(pile_ids),
+        )
     write_bank(piles, out)
 
 
@@ -73,9 +75,19 @@ def bank_table(banks: Sequence[str], out: str) -> None:
     for path in banks:
         for p in read_bank(path):
             m = p.meta
-            rows.append({"L": m["L"], "pile_id": m["pile_id"], "N": p.n, "layers": m["layers"], "steps": m["steps"],
-                         "simulated_time": m["time"], "wall_s": m["wall_s"], "equilibrium": m["equilibrium"],
-                         "side_losses": m["left_over_sides"]})
+            rows.append(
+                {
+                    "L": m["L"],
+                    "pile_id": m["pile_id"],
+                    "N": p.n,
+                    "layers": m["layers"],
+                    "steps": m["steps"],
+                    "simulated_time": m["time"],
+                    "wall_s": m["wall_s"],
+                    "equilibrium": m["equilibrium"],
+                    "side_losses": m["left_over_sides"],
+                }
+            )
     write_table(pd.DataFrame(rows), out)
 
 
@@ -86,8 +98,18 @@ def discharge_chunk(bank: str, w: float, physics: dict, protocol: dict, out: str
     for done, pile in enumerate(piles, start=1):
         r = discharge(pile, w, params, proto)
         rows.append(r.row())
-        log.info("L=%g w=%g pile %d: s=%d, h/L=%.4f, %s after %d steps -- piles done %d/%d", pile.length, w,
-                 pile.pile_id, r.avalanche_size, r.centre_height_over_length, r.stopped_by, r.steps, done, len(piles))
+        log.info(
+            "L=%g w=%g pile %d: s=%d, h/L=%.4f, %s after %d steps -- piles done %d/%d",
+            pile.length,
+            w,
+            pile.pile_id,
+            r.avalanche_size,
+            r.centre_height_over_length,
+            r.stopped_by,
+            r.steps,
+            done,
+            len(piles),
+        )
         if r.stopped_by != "equilibrium":
             log.warning("L=%g w=%g pile %d stopped by the time cap", pile.length, w, pile.pile_id)
     write_table(pd.DataFrame(rows), out)
@@ -95,17 +117,28 @@ def discharge_chunk(bank: str, w: float, physics: dict, protocol: dict, out: str
 
 def discharge_snapshot(bank: str, pile_id: int, w: float, physics: dict, protocol: dict, out: str) -> None:
     """A discharge whose final grains and arch are kept (Fig. 1)."""
-    from .pile import Pile
-
-    pile = Pile.read_parquet(bank, pile_id=pile_id)
+    pile = read_pile(bank, pile_id=pile_id)
     r = discharge(pile, w, make_params(physics), make_discharge({**protocol, "detect_arch": True}))
     g = r.grains.copy()
     g["in_arch"] = g["grain"].isin(r.arch if r.arch is not None else [])
     g.attrs = {}
     df = g.assign(w=w, avalanche_size=r.avalanche_size, centre_height=r.centre_height, pile_id=pile_id)
     if df.empty:
-        df = pd.DataFrame([{"grain": -1, "x": np.nan, "y": np.nan, "d": np.nan, "in_arch": False, "w": w,
-                            "avalanche_size": r.avalanche_size, "centre_height": r.centre_height, "pile_id": pile_id}])
+        df = pd.DataFrame(
+            [
+                {
+                    "grain": -1,
+                    "x": np.nan,
+                    "y": np.nan,
+                    "d": np.nan,
+                    "in_arch": False,
+                    "w": w,
+                    "avalanche_size": r.avalanche_size,
+                    "centre_height": r.centre_height,
+                    "pile_id": pile_id,
+                }
+            ]
+        )
     write_table(df, out)
 
 
@@ -122,119 +155,191 @@ def heights(discharges: Sequence[str], replicates: int, confidence: float, seed:
     d = read_tables(discharges)
     table, reps = statistics.height_statistics(d, replicates, confidence, seed)
     write_table(table, out)
-    rows = [pd.DataFrame({"L": length, "replicate": np.repeat(np.arange(r.shape[0]), r.shape[1]),
-                          "w": np.tile(table[table["L"] == length]["w"].to_numpy(), r.shape[0]),
-                          "sigma_h_over_L": r.ravel()}) for length, r in reps.items()]
+    rows = [
+        pd.DataFrame(
+            {
+                "L": length,
+                "replicate": np.repeat(np.arange(r.shape[0]), r.shape[1]),
+                "w": np.tile(table[table["L"] == length]["w"].to_numpy(), r.shape[0]),
+                "sigma_h_over_L": r.ravel(),
+            }
+        )
+        for length, r in reps.items()
+    ]
     write_table(pd.concat(rows, ignore_index=True), out_reps)
 
 
-def peaks(height_table: str, replicates_table: str, model: str, window: float | None, confidence: float, out: str,
-          out_reps: str) -> None:
+def peaks(
+    height_table: str,
+    replicates_table: str,
+    model: str,
+    window: float | None,
+    confidence: float,
+    out: str,
+    out_reps: str,
+) -> None:
     """w_c(L): the peak of sigma_h(w), with a bootstrap interval from the pile-resampled replicates."""
-    h = pd.read_parquet(height_table)
-    reps = pd.read_parquet(replicates_table)
+    h = read_table(height_table)
+    reps = read_table(replicates_table)
     rows, rep_rows = [], []
-    alpha = 0.5 * (1 - confidence)
     for length in sorted(h["L"].unique()):
         t = h[h["L"] == length].sort_values("w")
         w = t["w"].to_numpy()
-        f = fits.fit_peak(w, t["sigma_h_over_L"].to_numpy(), t["sigma_se"].to_numpy(), model, window)
         r = reps[reps["L"] == length].pivot(index="replicate", columns="w", values="sigma_h_over_L")[w].to_numpy()
-        centres = fits.bootstrap_centres(w, r, t["sigma_se"].to_numpy(), model, window)
-        good = centres[np.isfinite(centres)]
-        lo, hi = (np.quantile(good, [alpha, 1 - alpha]) if good.size >= 20 else (np.nan, np.nan))
-        rows.append({"L": float(length), "model": model, "window": window, "w_c": f.centre, "w_c_lo": lo, "w_c_hi": hi,
-                     "w_c_se": float(np.std(good, ddof=1)) if good.size > 1 else np.nan, "amplitude": f.amplitude,
-                     "width": f.width, "base": f.base, "chi2_per_dof": f.chi2_per_dof,
-                     "ok": bool(f.ok and np.isfinite(lo)), "bootstrap_ok_fraction": good.size / max(centres.size, 1)})
-        rep_rows.append(pd.DataFrame({"L": float(length), "replicate": np.arange(centres.size), "w_c": centres}))
+        c = fits.critical_width(
+            w, t["sigma_h_over_L"].to_numpy(), t["sigma_se"].to_numpy(), r, model, window, confidence
+        )
+        f = c.fit
+        rows.append(
+            {
+                "L": float(length),
+                "model": model,
+                "window": window,
+                "w_c": f.centre,
+                "w_c_lo": c.lo,
+                "w_c_hi": c.hi,
+                "w_c_se": c.se,
+                "amplitude": f.amplitude,
+                "width": f.width,
+                "base": f.base,
+                "chi2_per_dof": f.chi2_per_dof,
+                "fit_w_lo": f.w_lo,
+                "fit_w_hi": f.w_hi,
+                "ok": c.ok,
+                "bootstrap_ok_fraction": c.ok_fraction,
+            }
+        )
+        rep_rows.append(pd.DataFrame({"L": float(length), "replicate": np.arange(c.centres.size), "w_c": c.centres}))
     write_table(pd.DataFrame(rows), out)
     write_table(pd.concat(rep_rows, ignore_index=True), out_reps)
 
 
 def critical_width(peak_table: str, replicates_table: str, confidence: float, out: str) -> None:
-    p = pd.read_parquet(peak_table)
+    p = read_table(peak_table)
     ok = p[p["ok"]]
     result = {"ok": False, "lengths_used": ok["L"].tolist(), "confidence": confidence}
     if len(ok) >= 2:
-        reps = pd.read_parquet(replicates_table)
+        reps = read_table(replicates_table)
         by_length = {float(L): reps[reps["L"] == L].sort_values("replicate")["w_c"].to_numpy() for L in ok["L"]}
         fit, lo, hi = fits.extrapolate_critical_width(ok["L"], ok["w_c"], ok["w_c_se"], by_length, confidence)
-        result.update({"ok": True, "w_c_inf": fit.intercept, "w_c_inf_lo": lo, "w_c_inf_hi": hi,
-                       "w_c_inf_se": fit.intercept_err, "slope": fit.slope, "slope_se": fit.slope_err,
-                       "chi2_per_dof": fit.chi2_per_dof, "dof": fit.dof})
+        result.update(
+            {
+                "ok": True,
+                "w_c_inf": fit.intercept,
+                "w_c_inf_lo": lo,
+                "w_c_inf_hi": hi,
+                "w_c_inf_se": fit.intercept_err,
+                "slope": fit.slope,
+                "slope_se": fit.slope_err,
+                "chi2_per_dof": fit.chi2_per_dof,
+                "dof": fit.dof,
+            }
+        )
     write_json(result, out)
 
 
 def summary(bank_tables: Sequence[str], peak_table: str, critical_json: str, out_csv: str, out_md: str) -> None:
     banks = read_tables(bank_tables)
-    p = pd.read_parquet(peak_table).set_index("L")
-    with open(critical_json) as fh:
-        crit = json.load(fh)
+    p = read_table(peak_table).set_index("L")
+    crit = read_json(critical_json)
     rows = []
     for length, g in banks.groupby("L"):
         pk = p.loc[length] if length in p.index else None
-        rows.append({
-            "L": length, "piles": len(g), "N_mean": g["N"].mean(), "N_sd": g["N"].std(ddof=1) if len(g) > 1 else 0.0,
-            "deposition_wall_s_mean": g["wall_s"].mean(), "piles_not_at_equilibrium": int((~g["equilibrium"]).sum()),
-            "w_c": None if pk is None else pk["w_c"], "w_c_lo": None if pk is None else pk["w_c_lo"],
-            "w_c_hi": None if pk is None else pk["w_c_hi"], "peak_chi2_per_dof": None if pk is None else pk["chi2_per_dof"],
-            "peak_fit_ok": None if pk is None else bool(pk["ok"]),
-        })
+        rows.append(
+            {
+                "L": length,
+                "piles": len(g),
+                "N_mean": g["N"].mean(),
+                "N_sd": g["N"].std(ddof=1) if len(g) > 1 else 0.0,
+                "deposition_wall_s_mean": g["wall_s"].mean(),
+                "piles_not_at_equilibrium": int((~g["equilibrium"]).sum()),
+                "w_c": None if pk is None else pk["w_c"],
+                "w_c_lo": None if pk is None else pk["w_c_lo"],
+                "w_c_hi": None if pk is None else pk["w_c_hi"],
+                "peak_chi2_per_dof": None if pk is None else pk["chi2_per_dof"],
+                "peak_fit_ok": None if pk is None else bool(pk["ok"]),
+            }
+        )
     table = pd.DataFrame(rows)
     if crit.get("ok"):
-        extra = {"L": "inf", "w_c": crit["w_c_inf"], "w_c_lo": crit["w_c_inf_lo"], "w_c_hi": crit["w_c_inf_hi"],
-                 "peak_chi2_per_dof": crit["chi2_per_dof"]}
+        extra = {
+            "L": "inf",
+            "w_c": crit["w_c_inf"],
+            "w_c_lo": crit["w_c_inf_lo"],
+            "w_c_hi": crit["w_c_inf_hi"],
+            "peak_chi2_per_dof": crit["chi2_per_dof"],
+        }
         table = pd.concat([table, pd.DataFrame([extra])], ignore_index=True)
-    atomic_write(out_csv, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
+    write_csv(table, out_csv)
     lines = ["| L | piles | N (mean ± sd) | w_c (CI) | peak fit χ²/dof |", "|---|---|---|---|---|"]
     for _, r in table.iterrows():
         if r["L"] == "inf":
-            lines.append(f"| ∞ (fit in 1/L) | | | {r['w_c']:.3f} [{r['w_c_lo']:.3f}, {r['w_c_hi']:.3f}] | "
-                         f"{r['peak_chi2_per_dof']:.2f} (linear fit) |")
+            lines.append(
+                f"| ∞ (fit in 1/L) | | | {r['w_c']:.3f} [{r['w_c_lo']:.3f}, {r['w_c_hi']:.3f}] | "
+                f"{r['peak_chi2_per_dof']:.2f} (linear fit) |"
+            )
         else:
-            wc = (f"{r['w_c']:.3f} [{r['w_c_lo']:.3f}, {r['w_c_hi']:.3f}]" if r["peak_fit_ok"] else "no peak fitted")
-            lines.append(f"| {r['L']:g} | {int(r['piles'])} | {r['N_mean']:.1f} ± {r['N_sd']:.1f} | {wc} | "
-                         f"{r['peak_chi2_per_dof']:.2f} |")
+            wc = f"{r['w_c']:.3f} [{r['w_c_lo']:.3f}, {r['w_c_hi']:.3f}]" if r["peak_fit_ok"] else "no peak fitted"
+            lines.append(
+                f"| {r['L']:g} | {int(r['piles'])} | {r['N_mean']:.1f} ± {r['N_sd']:.1f} | {wc} | "
+                f"{r['peak_chi2_per_dof']:.2f} |"
+            )
     if not crit.get("ok"):
         lines.append("")
         lines.append("w_c(∞): not extrapolated (fewer than two lengths with a fitted peak).")
     lines.append("")
-    lines.append(f"Intervals: {100 * crit.get('confidence', 0.95):.0f} % bootstrap over piles.")
-
-    def write(tmp):
-        Path(tmp).write_text("\n".join(lines) + "\n")
-
-    atomic_write(out_md, write)
+    lines.append(f"Intervals: {100 * crit['confidence']:.0f} % bootstrap over piles.")
+    write_text("\n".join(lines) + "\n", out_md)
 
 
-def verification(rule: str, inputs: dict, params: dict, out: str) -> None:
-    """The verification tables, one per rule."""
-    from . import verification as v
-    from .bench import fixture_path
-    from .pile import Pile
+# ---------------------------------------------------------------------- verification: one function per rule
+def _verification_table(name: str, table: pd.DataFrame, out: str) -> None:
+    log.info("%s: %d rows\n%s", name, len(table), table.to_string())
+    write_csv(table, out)
 
-    if rule == "verification_work_precision":
-        table = v.work_precision()
-    elif rule == "verification_statistical_accuracy":
-        table = v.statistical_accuracy(float(params["length"]), int(params["piles"]), params["widths"],
-                                       int(params["seed"]))
-    elif rule == "verification_critical_width_vs_piles":
-        d = read_tables(inputs["discharges"])
-        b = read_tables(inputs["banks"])
-        table = v.critical_width_vs_piles(d, b, model=params["model"], window=params["window"],
-                                          seed=int(params["seed"]))
-    elif rule == "verification_stability":
-        table = v.stability(params["kns"], params["ratios"])
-    elif rule == "verification_extreme_cases":
-        table = v.extreme_cases()
-    elif rule == "verification_leaves_out":
-        table = v.leaves_out(Pile.read_parquet(fixture_path()), steps=int(params["steps"]),
-                             length_free_fall=float(params["free_fall_length"]), seeds=int(params["seeds"]))
-    else:
-        raise ValueError(f"no verification table for rule {rule!r}")
-    log.info("%s: %d rows\n%s", rule, len(table), table.to_string())
-    atomic_write(out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
+
+def verification_work_precision(out: str) -> None:
+    from .verification import work_precision
+
+    _verification_table("work_precision", work_precision(), out)
+
+
+def verification_statistical_accuracy(length: float, piles: int, widths: Sequence[float], seed: int, out: str) -> None:
+    from .verification import statistical_accuracy
+
+    _verification_table("statistical_accuracy", statistical_accuracy(float(length), int(piles), widths, int(seed)), out)
+
+
+def verification_critical_width_vs_piles(
+    discharges: Sequence[str], banks: Sequence[str], model: str, window: float | None, seed: int, out: str
+) -> None:
+    from .verification import critical_width_vs_piles
+
+    table = critical_width_vs_piles(
+        read_tables(discharges), read_tables(banks), model=model, window=window, seed=int(seed)
+    )
+    _verification_table("critical_width_vs_piles", table, out)
+
+
+def verification_stability(kns: Sequence[float], ratios: Sequence[float], out: str) -> None:
+    from .verification import stability
+
+    _verification_table("stability", stability(kns, ratios), out)
+
+
+def verification_extreme_cases(out: str) -> None:
+    from .verification import extreme_cases
+
+    _verification_table("extreme_cases", extreme_cases(), out)
+
+
+def verification_leaves_out(steps: int, free_fall_length: float, seeds: int, out: str) -> None:
+    from .verification import leaves_out
+
+    table = leaves_out(
+        read_pile(fixture_path()), steps=int(steps), length_free_fall=float(free_fall_length), seeds=int(seeds)
+    )
+    _verification_table("leaves_out", table, out)
 
 
 def verification_figures(work_precision: str, statistical: str, piles: str, outputs: Sequence[str]) -> None:
@@ -244,3 +349,56 @@ def verification_figures(work_precision: str, statistical: str, piles: str, outp
     vp.work_precision(pd.read_csv(work_precision), by_name["work_precision"])
     vp.statistical_accuracy(pd.read_csv(statistical), by_name["statistical_accuracy"])
     vp.critical_width_vs_piles(pd.read_csv(piles), by_name["critical_width_vs_piles"])
+
+
+# ---------------------------------------------------------------------- figures and the record of the run
+def fig1(bank: str, pile_id: int, snapshot_tables: Sequence[str], outputs: Sequence[str], style: dict) -> None:
+    from .plots import figures
+
+    pile = read_pile(bank, pile_id=pile_id)
+    snapshots = []
+    for path in snapshot_tables:
+        s = read_table(path)
+        grains = s[s["grain"] >= 0]
+        arch = grains.loc[grains["in_arch"], "grain"].to_numpy()
+        snapshots.append(
+            {
+                "w": float(s["w"].iloc[0]),
+                "grains": grains,
+                "arch": arch if arch.size else None,
+                "avalanche_size": int(s["avalanche_size"].iloc[0]),
+                "centre_height": float(s["centre_height"].iloc[0]),
+            }
+        )
+    figures.fig1(pile, snapshots, outputs, style)
+
+
+def fig2(cdf_table: str, length: float, widths: Sequence[float] | None, outputs: Sequence[str], style: dict) -> None:
+    from .plots import figures
+
+    figures.fig2(read_table(cdf_table), length, widths, outputs, style)
+
+
+def fig3(height_table: str, outputs: Sequence[str], style: dict) -> None:
+    from .plots import figures
+
+    figures.fig3(read_table(height_table), outputs, style)
+
+
+def fig4(height_table: str, peak_table: str, outputs: Sequence[str], style: dict) -> None:
+    from .plots import figures
+
+    figures.fig4(read_table(height_table), read_table(peak_table), outputs, style)
+
+
+def fig5(peak_table: str, critical_json: str, outputs: Sequence[str], style: dict) -> None:
+    from .plots import figures
+
+    figures.fig5(read_table(peak_table), read_json(critical_json), outputs, style)
+
+
+def config_used(resolved: dict, out: str) -> None:
+    """The resolved configuration as run, key-sorted YAML."""
+    import yaml
+
+    write_text(yaml.safe_dump(dict(resolved), sort_keys=True), out)

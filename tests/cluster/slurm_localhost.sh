@@ -128,7 +128,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from pilesim.pile import read_bank
+from pilesim.io import read_bank
 
 local, slurm = map(Path, sys.argv[1:])
 checked = 0

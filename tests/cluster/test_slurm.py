@@ -12,7 +12,9 @@ import pytest
 SCRIPT = Path(__file__).with_name("slurm_localhost.sh")
 
 
-@pytest.mark.skipif(os.environ.get("PILESIM_SLURM_TEST") != "1", reason="set PILESIM_SLURM_TEST=1 (root; installs SLURM)")
+@pytest.mark.skipif(
+    os.environ.get("PILESIM_SLURM_TEST") != "1", reason="set PILESIM_SLURM_TEST=1 (root; installs SLURM)"
+)
 def test_slurm_run_is_identical_to_a_local_run():
     proc = subprocess.run(["bash", str(SCRIPT)], capture_output=True, text=True, timeout=3600)
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]

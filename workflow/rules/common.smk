@@ -1,5 +1,6 @@
-# Configuration helpers shared by the rules: one spelling per width and length,
-# the chunk lists, and the wildcard constraints.
+# Configuration helpers shared by the rules: the resolved configuration (every
+# default from its one source, pilesim.config), one spelling per width and
+# length, the chunk lists, and the wildcard constraints.
 from pilesim.core import kernel_hash
 from pilesim.config import (
     check_config,
@@ -10,16 +11,17 @@ from pilesim.config import (
     width_grid,
 )
 
-check_config(config)  # what the schema cannot say, before any job runs
+# what the schema cannot say, before any job runs; the resolved whole
+RESOLVED = check_config(config)
 
-LENGTHS = [format_length(length) for length in config["lengths"]]
-WIDTHS = [format_width(w) for w in width_grid(config["widths"])]
-PHYSICS = config.get("params", {})
-DEPOSITION = config.get("deposition", {})
-DISCHARGE = config.get("discharge", {})
-STATS = config.get("statistics", {})
-FIGS = config.get("figures", {})
-VERIFY = config.get("verification", {})
+LENGTHS = [format_length(length) for length in RESOLVED["lengths"]]
+WIDTHS = [format_width(w) for w in width_grid(RESOLVED["widths"])]
+PHYSICS = RESOLVED["params"]
+DEPOSITION = RESOLVED["deposition"]
+DISCHARGE = RESOLVED["discharge"]
+STATS = RESOLVED["statistics"]
+FIGS = RESOLVED["figures"]
+VERIFY = RESOLVED["verification"]
 ENV = "../envs/pilesim.yaml"
 KERNELS = "results/kernels.json"
 KERNEL_HASH = kernel_hash()
@@ -59,16 +61,14 @@ def discharge_chunks(wildcards):
 
 def figure_length(key):
     """The L a figure shows: its configured one if it is run, else the largest L."""
-    wanted = FIGS.get(key, {}).get("length")
-    if wanted is not None and format_length(wanted) in LENGTHS:
+    wanted = FIGS[key]["length"]
+    if format_length(wanted) in LENGTHS:
         return format_length(wanted)
     return max(LENGTHS, key=float)
 
 
 def fig1_widths():
-    return [
-        format_width(w) for w in FIGS.get("fig1", {}).get("widths", [2.2, 4.2, 5.2])
-    ]
+    return [format_width(w) for w in FIGS["fig1"]["widths"]]
 
 
 def bank_chunk_of_pile(length, pile_id):

@@ -39,7 +39,7 @@ rule discharge_table:
 rule discharge_snapshot:
     input:
         kernels=KERNELS,
-        bank=lambda wc: bank_chunk_of_pile(wc.L, FIGS.get("fig1", {}).get("pile", 0)),
+        bank=lambda wc: bank_chunk_of_pile(wc.L, FIGS["fig1"]["pile"]),
     output:
         "results/L{L}/snapshots/w{w}.parquet",
     log:
@@ -49,7 +49,7 @@ rule discharge_snapshot:
     conda:
         ENV
     params:
-        pile_id=FIGS.get("fig1", {}).get("pile", 0),
+        pile_id=FIGS["fig1"]["pile"],
         w=lambda wc: float(wc.w),
         physics=PHYSICS,
         protocol=DISCHARGE,

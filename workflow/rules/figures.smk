@@ -4,9 +4,7 @@
 
 rule figures_fig1:
     input:
-        bank=lambda wc: bank_chunk_of_pile(
-            figure_length("fig1"), FIGS.get("fig1", {}).get("pile", 0)
-        ),
+        bank=lambda wc: bank_chunk_of_pile(figure_length("fig1"), FIGS["fig1"]["pile"]),
         snapshots=lambda wc: expand(
             "results/L{L}/snapshots/w{w}.parquet",
             L=figure_length("fig1"),
@@ -22,8 +20,8 @@ rule figures_fig1:
     conda:
         ENV
     params:
-        pile_id=FIGS.get("fig1", {}).get("pile", 0),
-        style=FIGS.get("fig1", {}).get("style", {}),
+        pile_id=FIGS["fig1"]["pile"],
+        style=FIGS["fig1"]["style"],
     script:
         "../scripts/fig1.py"
 
@@ -42,8 +40,8 @@ rule figures_fig2:
         ENV
     params:
         length=float(figure_length("fig2")),
-        widths=FIGS.get("fig2", {}).get("widths"),
-        style=FIGS.get("fig2", {}).get("style", {}),
+        widths=FIGS["fig2"]["widths"],
+        style=FIGS["fig2"]["style"],
     script:
         "../scripts/fig2.py"
 
@@ -61,7 +59,7 @@ rule figures_fig3:
     conda:
         ENV
     params:
-        style=FIGS.get("fig3", {}).get("style", {}),
+        style=FIGS["fig3"]["style"],
     script:
         "../scripts/fig3.py"
 
@@ -80,7 +78,7 @@ rule figures_fig4:
     conda:
         ENV
     params:
-        style=FIGS.get("fig4", {}).get("style", {}),
+        style=FIGS["fig4"]["style"],
     script:
         "../scripts/fig4.py"
 
@@ -99,6 +97,6 @@ rule figures_fig5:
     conda:
         ENV
     params:
-        style=FIGS.get("fig5", {}).get("style", {}),
+        style=FIGS["fig5"]["style"],
     script:
         "../scripts/fig5.py"

@@ -15,6 +15,6 @@ rule report_config:
     conda:
         ENV
     params:
-        config=config,
+        config=RESOLVED,
     script:
         "../scripts/config_used.py"

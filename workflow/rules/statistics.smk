@@ -30,8 +30,8 @@ rule statistics_heights:
     conda:
         ENV
     params:
-        replicates=STATS.get("bootstrap", 1000),
-        confidence=STATS.get("confidence", 0.95),
+        replicates=STATS["bootstrap"],
+        confidence=STATS["confidence"],
         seed=config["seed"],
     script:
         "../scripts/heights.py"
@@ -51,9 +51,9 @@ rule statistics_peaks:
     conda:
         ENV
     params:
-        model=STATS.get("peak", "gaussian"),
-        window=STATS.get("peak_window", 1.5),
-        confidence=STATS.get("confidence", 0.95),
+        model=STATS["peak"],
+        window=STATS["peak_window"],
+        confidence=STATS["confidence"],
     script:
         "../scripts/peaks.py"
 
@@ -71,7 +71,7 @@ rule statistics_critical_width:
     conda:
         ENV
     params:
-        confidence=STATS.get("confidence", 0.95),
+        confidence=STATS["confidence"],
     script:
         "../scripts/critical_width.py"
 

@@ -14,7 +14,7 @@ rule verification_work_precision:
     conda:
         ENV
     script:
-        "../scripts/verification.py"
+        "../scripts/verification_work_precision.py"
 
 
 rule verification_statistical_accuracy:
@@ -29,12 +29,12 @@ rule verification_statistical_accuracy:
     conda:
         ENV
     params:
-        length=VERIFY.get("length", 25),
-        piles=VERIFY.get("piles", 8),
-        widths=VERIFY.get("widths", [1.5, 2.5, 4.0]),
+        length=VERIFY["length"],
+        piles=VERIFY["piles"],
+        widths=VERIFY["widths"],
         seed=config["seed"],
     script:
-        "../scripts/verification.py"
+        "../scripts/verification_statistical_accuracy.py"
 
 
 rule verification_critical_width_vs_piles:
@@ -52,11 +52,11 @@ rule verification_critical_width_vs_piles:
     conda:
         ENV
     params:
-        model=STATS.get("peak", "gaussian"),
-        window=STATS.get("peak_window", 1.5),
+        model=STATS["peak"],
+        window=STATS["peak_window"],
         seed=config["seed"],
     script:
-        "../scripts/verification.py"
+        "../scripts/verification_critical_width_vs_piles.py"
 
 
 rule verification_stability:
@@ -71,10 +71,10 @@ rule verification_stability:
     conda:
         ENV
     params:
-        kns=VERIFY.get("stiff_kn", [1e3, 1e4, 1e5, 1e6]),
-        ratios=VERIFY.get("kt_over_kn", [0.75, 1.0]),
+        kns=VERIFY["stiff_kn"],
+        ratios=VERIFY["kt_over_kn"],
     script:
-        "../scripts/verification.py"
+        "../scripts/verification_stability.py"
 
 
 rule verification_extreme_cases:
@@ -89,7 +89,7 @@ rule verification_extreme_cases:
     conda:
         ENV
     script:
-        "../scripts/verification.py"
+        "../scripts/verification_extreme_cases.py"
 
 
 rule verification_leaves_out:
@@ -104,11 +104,11 @@ rule verification_leaves_out:
     conda:
         ENV
     params:
-        steps=VERIFY.get("leaves_out_steps", 20000),
-        free_fall_length=VERIFY.get("free_fall_length", 25),
-        seeds=VERIFY.get("seeds", 4),
+        steps=VERIFY["leaves_out_steps"],
+        free_fall_length=VERIFY["free_fall_length"],
+        seeds=VERIFY["seeds"],
     script:
-        "../scripts/verification.py"
+        "../scripts/verification_leaves_out.py"
 
 
 rule verification_figures:

@@ -2,5 +2,6 @@
 from pilesim import pipeline
 
 pipeline.setup_logging(snakemake.log[0])
-pipeline.critical_width(snakemake.input.table, snakemake.input.replicates, snakemake.params.confidence,
-                        snakemake.output[0])
+pipeline.critical_width(
+    snakemake.input.table, snakemake.input.replicates, snakemake.params.confidence, snakemake.output[0]
+)

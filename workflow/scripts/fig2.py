@@ -2,9 +2,5 @@
 from pilesim import pipeline
 
 pipeline.setup_logging(snakemake.log[0])
-import pandas as pd
-
-from pilesim.plots import figures
-
 p = snakemake.params
-figures.fig2(pd.read_parquet(snakemake.input[0]), p.length, p.widths, snakemake.output, p.style)
+pipeline.fig2(snakemake.input[0], p.length, p.widths, list(snakemake.output), p.style)

@@ -2,9 +2,5 @@
 from pilesim import pipeline
 
 pipeline.setup_logging(snakemake.log[0])
-import pandas as pd
-
-from pilesim.plots import figures
-
 i = snakemake.input
-figures.fig4(pd.read_parquet(i.heights), pd.read_parquet(i.peaks), snakemake.output, snakemake.params.style)
+pipeline.fig4(i.heights, i.peaks, list(snakemake.output), snakemake.params.style)

@@ -3,5 +3,6 @@ from pilesim import pipeline
 
 pipeline.setup_logging(snakemake.log[0])
 p = snakemake.params
-pipeline.heights(list(snakemake.input), p.replicates, p.confidence, p.seed, snakemake.output.table,
-                 snakemake.output.replicates)
+pipeline.heights(
+    list(snakemake.input), p.replicates, p.confidence, p.seed, snakemake.output.table, snakemake.output.replicates
+)

@@ -18,6 +18,8 @@ def lorentzian(w, amplitude, centre, width, base):
 
 
 PEAKS = {"gaussian": gaussian, "lorentzian": lorentzian}
+PEAK_MODEL = "gaussian"
+PEAK_WINDOW = 1.5  # fit sigma_h(w) within this distance (in d) of its largest point
 
 
 @dataclass
@@ -29,12 +31,19 @@ class PeakFit:
     base: float
     chi2_per_dof: float
     ok: bool
+    w_lo: float = np.nan  # the range of the fitted points: where the curve may be drawn
+    w_hi: float = np.nan
 
     def curve(self, w):
         return PEAKS[self.model](np.asarray(w, float), self.amplitude, self.centre, self.width, self.base)
 
+    def curve_grid(self, points: int = 300) -> tuple[np.ndarray, np.ndarray]:
+        """(w, fitted sigma) over the fitted range."""
+        grid = np.linspace(self.w_lo, self.w_hi, points)
+        return grid, self.curve(grid)
 
-def fit_peak(w, sigma, sigma_err=None, model: str = "gaussian", window: float | None = 1.5) -> PeakFit:
+
+def fit_peak(w, sigma, sigma_err=None, model: str = PEAK_MODEL, window: float | None = PEAK_WINDOW) -> PeakFit:
     """Weighted least-squares fit of a peak (plus a constant) to sigma(w).
 
     Only the points within ``window`` of the largest one are fitted (None: all):
@@ -73,17 +82,29 @@ def fit_peak(w, sigma, sigma_err=None, model: str = "gaussian", window: float | 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            popt, _ = curve_fit(PEAKS[model], w, sigma, p0=p0, sigma=err, absolute_sigma=err is not None,
-                                bounds=(lower, upper), maxfev=20000)
+            popt, _ = curve_fit(
+                PEAKS[model],
+                w,
+                sigma,
+                p0=p0,
+                sigma=err,
+                absolute_sigma=err is not None,
+                bounds=(lower, upper),
+                maxfev=20000,
+            )
     except (RuntimeError, ValueError):
         return PeakFit(model, np.nan, np.nan, np.nan, np.nan, np.nan, False)
     resid = (sigma - PEAKS[model](w, *popt)) / (err if err is not None else 1.0)
     dof = max(w.size - 4, 1)
     inside = w.min() + 0.5 * step <= popt[1] <= w.max() - 0.5 * step
-    return PeakFit(model, *map(float, popt), float(np.sum(resid**2) / dof), bool(inside))
+    return PeakFit(
+        model, *map(float, popt), float(np.sum(resid**2) / dof), bool(inside), float(w.min()), float(w.max())
+    )
 
 
-def bootstrap_centres(w, sigma_replicates: np.ndarray, sigma_err, model: str, window: float | None = 1.5) -> np.ndarray:
+def bootstrap_centres(
+    w, sigma_replicates: np.ndarray, sigma_err, model: str = PEAK_MODEL, window: float | None = PEAK_WINDOW
+) -> np.ndarray:
     """w_c of each bootstrap replicate of sigma(w) (NaN where that fit failed)."""
     out = np.full(sigma_replicates.shape[0], np.nan)
     for b, row in enumerate(sigma_replicates):
@@ -91,6 +112,46 @@ def bootstrap_centres(w, sigma_replicates: np.ndarray, sigma_err, model: str, wi
         if f.ok:
             out[b] = f.centre
     return out
+
+
+@dataclass
+class CriticalWidth:
+    """w_c(L): the centre of the peak fitted to sigma_h(w), and the same fit on
+    every pile-resampled bootstrap replicate of sigma_h(w)."""
+
+    fit: PeakFit
+    centres: np.ndarray  # one per replicate, NaN where that fit failed
+    lo: float  # percentile interval (NaN with fewer than 20 successful replicates)
+    hi: float
+    se: float  # standard deviation of the successful replicates (NaN with fewer than 2)
+
+    @property
+    def ok(self) -> bool:
+        return bool(self.fit.ok and np.isfinite(self.lo))
+
+    @property
+    def ok_fraction(self) -> float:
+        return float(np.isfinite(self.centres).sum() / max(self.centres.size, 1))
+
+
+def critical_width(
+    w,
+    sigma,
+    sigma_err,
+    sigma_replicates: np.ndarray,
+    model: str = PEAK_MODEL,
+    window: float | None = PEAK_WINDOW,
+    confidence: float = 0.95,
+) -> CriticalWidth:
+    """The peak fit of sigma(w) with its bootstrap interval (``sigma_replicates``: [replicate, width])."""
+    w = np.asarray(w, float)
+    f = fit_peak(w, sigma, sigma_err, model, window)
+    centres = bootstrap_centres(w, sigma_replicates, sigma_err, model, window)
+    good = centres[np.isfinite(centres)]
+    alpha = 0.5 * (1 - confidence)
+    lo, hi = np.quantile(good, [alpha, 1 - alpha]) if good.size >= 20 else (np.nan, np.nan)
+    se = float(np.std(good, ddof=1)) if good.size > 1 else np.nan
+    return CriticalWidth(f, centres, float(lo), float(hi), se)
 
 
 @dataclass
@@ -115,8 +176,9 @@ def weighted_line(x, y, y_err) -> LinearFit:
     dof = x.size - 2
     chi2 = float(np.sum(wgt * resid**2) / dof) if dof > 0 else float("nan")
     scale = max(chi2, 1.0) if dof > 0 else 1.0
-    return LinearFit(float(coef[0]), float(coef[1]), float(np.sqrt(cov[0, 0] * scale)),
-                     float(np.sqrt(cov[1, 1] * scale)), chi2, dof)
+    return LinearFit(
+        float(coef[0]), float(coef[1]), float(np.sqrt(cov[0, 0] * scale)), float(np.sqrt(cov[1, 1] * scale)), chi2, dof
+    )
 
 
 def extrapolate_critical_width(lengths, wc, wc_err, wc_replicates: dict | None = None, confidence: float = 0.95):

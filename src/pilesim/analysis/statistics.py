@@ -11,6 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+BOOTSTRAP_REPLICATES = 1000
+CONFIDENCE = 0.95
+
 
 def complementary_cdf(sizes) -> pd.DataFrame:
     """F(s) = P(S >= s) at each observed size s (semi-log plots of Fig. 2)."""
@@ -45,8 +48,9 @@ def height_matrix(discharges: pd.DataFrame, length: float) -> tuple[np.ndarray, 
     return table.columns.to_numpy(float), table.index.to_numpy(), table.to_numpy(float)
 
 
-def height_statistics(discharges: pd.DataFrame, replicates: int = 1000, confidence: float = 0.95,
-                      seed: int = 0) -> tuple[pd.DataFrame, dict[float, np.ndarray]]:
+def height_statistics(
+    discharges: pd.DataFrame, replicates: int = BOOTSTRAP_REPLICATES, confidence: float = CONFIDENCE, seed: int = 0
+) -> tuple[pd.DataFrame, dict[float, np.ndarray]]:
     """<h>/L and sigma_h/L per (L, w) with bootstrap intervals.
 
     Returns the table and, per L, the bootstrap replicates of sigma_h/L as an
@@ -65,13 +69,18 @@ def height_statistics(discharges: pd.DataFrame, replicates: int = 1000, confiden
         sigma_b = np.nanstd(hb, axis=1, ddof=1) if h.shape[0] > 1 else np.zeros((replicates, h.shape[1]))
         sigma_reps[float(length)] = sigma_b
         for k, w in enumerate(widths):
-            rows.append({
-                "L": float(length), "w": float(w), "realisations": int(np.sum(~np.isnan(h[:, k]))),
-                "mean_h_over_L": mean[k],
-                "mean_lo": np.quantile(mean_b[:, k], alpha), "mean_hi": np.quantile(mean_b[:, k], 1 - alpha),
-                "sigma_h_over_L": sigma[k],
-                "sigma_lo": np.quantile(sigma_b[:, k], alpha), "sigma_hi": np.quantile(sigma_b[:, k], 1 - alpha),
-                "sigma_se": float(np.std(sigma_b[:, k], ddof=1)) if replicates > 1 else 0.0,
-            })
+            rows.append(
+                {
+                    "L": float(length),
+                    "w": float(w),
+                    "realisations": int(np.sum(~np.isnan(h[:, k]))),
+                    "mean_h_over_L": mean[k],
+                    "mean_lo": np.quantile(mean_b[:, k], alpha),
+                    "mean_hi": np.quantile(mean_b[:, k], 1 - alpha),
+                    "sigma_h_over_L": sigma[k],
+                    "sigma_lo": np.quantile(sigma_b[:, k], alpha),
+                    "sigma_hi": np.quantile(sigma_b[:, k], 1 - alpha),
+                    "sigma_se": float(np.std(sigma_b[:, k], ddof=1)) if replicates > 1 else 0.0,
+                }
+            )
     return pd.DataFrame(rows), sigma_reps
-

@@ -1,8 +1,10 @@
 """Compiled kernels: ``@njit`` functions over plain arrays and floats only.
 
 Nothing in this package reads a file, a dict or a configuration object; every
-value arrives as an argument.  One concept per module:
+value arrives as an argument, grouped in the named bundles of :mod:`state`.
+One concept per module:
 
+* :mod:`state`      -- the bundles (grains, Verlet list, boundary, contact law, run state) and status codes
 * :mod:`contacts`   -- the contact law of one pair (normal + tangential)
 * :mod:`floor`      -- the d/10 floor lattice: index arithmetic and its springs
 * :mod:`neighbours` -- cell list and Verlet list with tangential-history transfer

@@ -1,4 +1,4 @@
-"""The contact law of one pair of disks (MODEL.md, "Contact forces").
+"""The contact law of one pair of disks (docs/model.md, "Contact forces").
 
 Scalar in, scalar out: these helpers are inlined into the force loops, so they
 take no arrays (no reference counting in the hot loop).

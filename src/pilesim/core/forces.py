@@ -1,8 +1,5 @@
 """All contact forces of one step: grain-grain pairs from the Verlet list and
-grain-floor contacts from the lattice.  Gravity is included in the net force.
-
-Status codes returned (0 = fine) are listed in :mod:`pilesim.core.integrate`.
-"""
+grain-floor contacts from the lattice.  Gravity is included in the net force."""
 
 import math
 
@@ -10,36 +7,27 @@ from numba import njit
 
 from .contacts import normal_force, tangential_spring
 from .floor import FLOOR_WINDOW, lattice_range
-
-OK = 0
-OVERLAP = 4  # an overlap beyond max_overlap * diameter: the step is too large or the scene broken
-
-# slots of the ``info`` arrays
-I_CONTACTS = 0
-I_SLIDING = 1
-I_BAD_I = 2
-I_BAD_J = 3
-F_FLOOR_X = 0
-F_FLOOR_Y = 1
-F_BAD_OVERLAP = 2
+from .state import FloatInfo, IntInfo, Status
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy")
-def compute_forces(
-    n, x, y, vx, vy, om, d, m, fx, fy, tq,
-    nbr, spring, gamma, count,
-    use_floor, floor_present, x_left, spacing, floor_radius,
-    window_start, window_spring, scratch,
-    kn, kt, mu, gamma_coef, clip_tensile, friction, gravity, dt, max_overlap,
-    info_i, info_f,
-):
+def compute_forces(n, grains, verlet, boundary, law, dt, run):
     """Net force and torque on grains 0..n-1 at the current positions and (half-step) velocities.
 
     ``dt`` is only the spring increment's step; pass 0.0 to evaluate forces
-    without advancing the tangential springs.  ``friction`` False skips all
-    tangential work (mu = 0 or kt = 0).  Writes contact counts and the force
-    on the floor into ``info_i``/``info_f``.
+    without advancing the tangential springs.  Writes contact counts and the
+    force on the floor into ``run.info_i``/``run.info_f``; returns a
+    :class:`Status`.
     """
+    x, y, vx, vy, om = grains.x, grains.y, grains.vx, grains.vy, grains.om
+    d, m, fx, fy, tq = grains.d, grains.m, grains.fx, grains.fy, grains.tq
+    nbr, spring, gamma, count = verlet.nbr, verlet.spring, verlet.gamma, verlet.count
+    use_floor, floor_present = boundary.floor_active, boundary.present
+    x_left, spacing, floor_radius = boundary.x_left, boundary.spacing, boundary.floor_radius
+    window_start, window_spring, scratch = boundary.window_start, boundary.window_spring, boundary.scratch
+    kn, kt, mu, gamma_coef = law.kn, law.kt, law.mu, law.gamma_coef
+    clip_tensile, friction, gravity, max_overlap = law.clip_tensile, law.friction, law.gravity, law.max_overlap
+    info_i, info_f = run.info_i, run.info_f
     n_floor = floor_present.shape[0]
     contacts = 0
     sliding = 0
@@ -74,10 +62,10 @@ def compute_forces(
             r = math.sqrt(r2)
             overlap = rsum - r
             if overlap > max_overlap * max(di, dj) or r == 0.0:
-                info_i[I_BAD_I] = i
-                info_i[I_BAD_J] = j
-                info_f[F_BAD_OVERLAP] = overlap
-                return OVERLAP
+                info_i[IntInfo.BAD_I] = i
+                info_i[IntInfo.BAD_J] = j
+                info_f[FloatInfo.BAD_OVERLAP] = overlap
+                return Status.OVERLAP
             inv_r = 1.0 / r
             nx = dx * inv_r
             ny = dy * inv_r
@@ -127,10 +115,10 @@ def compute_forces(
                 kmax = last
                 if kmax >= kmin:
                     if kmax - kmin + 1 > FLOOR_WINDOW:
-                        info_i[I_BAD_I] = i
-                        info_i[I_BAD_J] = -1
-                        info_f[F_BAD_OVERLAP] = reach - abs(yi)
-                        return OVERLAP
+                        info_i[IntInfo.BAD_I] = i
+                        info_i[IntInfo.BAD_J] = -1
+                        info_f[FloatInfo.BAD_OVERLAP] = reach - abs(yi)
+                        return Status.OVERLAP
                     window_start[i] = kmin
                     gamma_floor = gamma_coef * math.sqrt(m[i])
                     for k in range(kmin, kmax + 1):
@@ -143,10 +131,10 @@ def compute_forces(
                         r = math.sqrt(r2)
                         overlap = reach - r
                         if overlap > max_overlap * di:
-                            info_i[I_BAD_I] = i
-                            info_i[I_BAD_J] = -1
-                            info_f[F_BAD_OVERLAP] = overlap
-                            return OVERLAP
+                            info_i[IntInfo.BAD_I] = i
+                            info_i[IntInfo.BAD_J] = -1
+                            info_f[FloatInfo.BAD_OVERLAP] = overlap
+                            return Status.OVERLAP
                         inv_r = 1.0 / r
                         nx = dx * inv_r
                         ny = yi * inv_r
@@ -175,8 +163,8 @@ def compute_forces(
         fy[i] += fyi
         tq[i] += tqi
 
-    info_i[I_CONTACTS] = contacts
-    info_i[I_SLIDING] = sliding
-    info_f[F_FLOOR_X] = floor_fx
-    info_f[F_FLOOR_Y] = floor_fy
-    return OK
+    info_i[IntInfo.CONTACTS] = contacts
+    info_i[IntInfo.SLIDING] = sliding
+    info_f[FloatInfo.FLOOR_X] = floor_fx
+    info_f[FloatInfo.FLOOR_Y] = floor_fy
+    return Status.OK

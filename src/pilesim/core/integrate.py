@@ -13,43 +13,31 @@ kick and drift already done in the interrupted step).
 
 from numba import njit
 
-from .forces import OK, OVERLAP, compute_forces
+from .forces import compute_forces
 from .neighbours import build_verlet_list
-
-NONFINITE = 3
-NEIGHBOUR_OVERFLOW = 5
-STATUS_NAMES = {OK: "ok", NONFINITE: "non-finite state", OVERLAP: "overlap beyond the limit",
-                NEIGHBOUR_OVERFLOW: "neighbour list full"}
-
-# slots of the integer state array
-S_N = 0  # grains in the system
-S_REBUILD = 1  # 1: the Verlet list must be rebuilt before the next force evaluation
-S_HOLE = 2  # grains that left through the hole
-S_SIDES = 3  # grains that left over the sides
-S_REBUILDS = 4  # list rebuilds so far
-S_STEPS = 5  # steps completed by the last call
-S_OVERFLOW = 6  # grain whose neighbour row overflowed
-S_BAD = 7  # grain that became non-finite
-S_GRAIN_STEPS = 8  # grain-steps integrated so far (the work done)
+from .state import Counter, Status
 
 _HUGE = 1.0e12
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy")
-def compact(
-    n, removal_y, half_length, state, ids,
-    x, y, vx, vy, om, fx, fy, tq, d, m, inv_m, inv_i, x_ref, y_ref,
-    nbr, spring, gamma, count, window_start, window_spring, new_index,
-):
-    """Drop grains below ``removal_y``, keeping order, list rows and springs; returns the new n."""
+def compact(n, grains, verlet, boundary, run):
+    """Drop grains below ``boundary.removal_y``, keeping order, list rows and springs; returns the new n."""
+    ids, x, y, vx, vy, om = grains.ids, grains.x, grains.y, grains.vx, grains.vy, grains.om
+    fx, fy, tq, d, m, inv_m, inv_i = grains.fx, grains.fy, grains.tq, grains.d, grains.m, grains.inv_m, grains.inv_i
+    nbr, spring, gamma, count = verlet.nbr, verlet.spring, verlet.gamma, verlet.count
+    x_ref, y_ref = verlet.x_ref, verlet.y_ref
+    window_start, window_spring = boundary.window_start, boundary.window_spring
+    removal_y, half_length = boundary.removal_y, boundary.half_span
+    state, new_index = run.counters, run.new_index
     kept = 0
     for i in range(n):
         if y[i] < removal_y:
             new_index[i] = -1
             if abs(x[i]) <= half_length:
-                state[S_HOLE] += 1
+                state[Counter.HOLE] += 1
             else:
-                state[S_SIDES] += 1
+                state[Counter.SIDES] += 1
         else:
             new_index[i] = kept
             kept += 1
@@ -88,21 +76,23 @@ def compact(
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy")
-def advance(
-    nsteps, resume, dt, state, info_i, info_f, ids,
-    x, y, vx, vy, om, fx, fy, tq, d, m, inv_m, inv_i, x_ref, y_ref,
-    nbr, spring, gamma, count, nbr_new, spring_new, gamma_new, count_new,
-    cell_head, cell_next, new_index,
-    use_floor, floor_present, x_left, spacing, floor_radius, half_length,
-    window_start, window_spring, scratch,
-    kn, kt, mu, gamma_coef, clip_tensile, friction, gravity, skin, max_overlap, removal_y,
-):
-    """Advance up to ``nsteps`` steps; returns a status code, completed steps in state[S_STEPS]."""
+def advance(nsteps, resume, dt, grains, verlet, boundary, law, run):
+    """Advance up to ``nsteps`` steps; returns a :class:`Status`, completed steps in counters[STEPS].
+
+    ``resume`` skips the kick and drift of the first step (already done by
+    the call that was interrupted to grow a buffer).
+    """
+    x, y, vx, vy, om = grains.x, grains.y, grains.vx, grains.vy, grains.om
+    fx, fy, tq, inv_m, inv_i = grains.fx, grains.fy, grains.tq, grains.inv_m, grains.inv_i
+    x_ref, y_ref = verlet.x_ref, verlet.y_ref
+    removal_y = boundary.removal_y
+    gamma_coef, skin = law.gamma_coef, verlet.skin
+    state = run.counters
     half = 0.5 * dt
     trigger = 0.25 * skin * skin  # rebuild once a grain moved skin/2
-    state[S_STEPS] = 0
+    state[Counter.STEPS] = 0
     for step in range(nsteps):
-        n = state[S_N]
+        n = state[Counter.N]
         if not (resume and step == 0):
             moved = 0.0
             leaving = 0
@@ -114,47 +104,31 @@ def advance(
                 y[i] += vy[i] * dt
                 # one test catches NaN and overflow: NaN propagates through the sum
                 if not (abs(x[i]) + abs(y[i]) + abs(om[i]) < _HUGE):
-                    state[S_BAD] = i
-                    return NONFINITE
+                    state[Counter.BAD] = i
+                    return Status.NONFINITE
                 ddx = x[i] - x_ref[i]
                 ddy = y[i] - y_ref[i]
                 moved = max(moved, ddx * ddx + ddy * ddy)
                 if y[i] < removal_y:
                     leaving += 1
             if leaving > 0:
-                n = compact(
-                    n, removal_y, half_length, state, ids,
-                    x, y, vx, vy, om, fx, fy, tq, d, m, inv_m, inv_i, x_ref, y_ref,
-                    nbr, spring, gamma, count, window_start, window_spring, new_index,
-                )
-                state[S_N] = n
+                n = compact(n, grains, verlet, boundary, run)
+                state[Counter.N] = n
             if moved > trigger:
-                state[S_REBUILD] = 1
-        if state[S_REBUILD] == 1:
-            bad = build_verlet_list(
-                n, x, y, d, m, skin, gamma_coef, cell_head, cell_next,
-                nbr, spring, gamma, count, nbr_new, spring_new, gamma_new, count_new,
-                x_ref, y_ref,
-            )
+                state[Counter.REBUILD] = 1
+        if state[Counter.REBUILD] == 1:
+            bad = build_verlet_list(n, grains, verlet, gamma_coef)
             if bad >= 0:
-                state[S_OVERFLOW] = bad
-                return NEIGHBOUR_OVERFLOW
-            state[S_REBUILD] = 0
-            state[S_REBUILDS] += 1
-        status = compute_forces(
-            n, x, y, vx, vy, om, d, m, fx, fy, tq,
-            nbr, spring, gamma, count,
-            use_floor, floor_present, x_left, spacing, floor_radius,
-            window_start, window_spring, scratch,
-            kn, kt, mu, gamma_coef, clip_tensile, friction, gravity, dt, max_overlap,
-            info_i, info_f,
-        )
-        if status != OK:
+                return Status.NEIGHBOUR_OVERFLOW
+            state[Counter.REBUILD] = 0
+            state[Counter.REBUILDS] += 1
+        status = compute_forces(n, grains, verlet, boundary, law, dt, run)
+        if status != Status.OK:
             return status
         for i in range(n):
             vx[i] += fx[i] * inv_m[i] * half
             vy[i] += fy[i] * inv_m[i] * half
             om[i] += tq[i] * inv_i[i] * half
-        state[S_STEPS] = step + 1
-        state[S_GRAIN_STEPS] += n
-    return OK
+        state[Counter.STEPS] = step + 1
+        state[Counter.GRAIN_STEPS] += n
+    return Status.OK

@@ -13,19 +13,20 @@ from numba import njit
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy")
-def build_verlet_list(
-    n, x, y, d, m, skin, gamma_coef,
-    cell_head, cell_next,
-    nbr, spring, gamma, count,
-    nbr_new, spring_new, gamma_new, count_new,
-    x_ref, y_ref,
-):
+def build_verlet_list(n, grains, verlet, gamma_coef):
     """Rebuild the list for grains 0..n-1; returns -1, or the grain whose row overflowed.
 
     ``gamma_coef`` = damping_ratio * 2 sqrt(kn): the pair's dashpot is
     gamma_coef * sqrt(m_eff), precomputed here once per pair and rebuild.
     On overflow the old list is left untouched.
     """
+    x, y, d, m = grains.x, grains.y, grains.d, grains.m
+    skin = verlet.skin
+    cell_head, cell_next = verlet.cell_head, verlet.cell_next
+    nbr, spring, count = verlet.nbr, verlet.spring, verlet.count
+    gamma = verlet.gamma
+    nbr_new, spring_new, gamma_new, count_new = verlet.nbr_new, verlet.spring_new, verlet.gamma_new, verlet.count_new
+    x_ref, y_ref = verlet.x_ref, verlet.y_ref
     if n == 0:
         return -1
     capacity = nbr.shape[1]

@@ -1,12 +1,12 @@
-"""Figs 1-5 (MODEL.md, "Study and figures"), drawn from tables and piles only.
+"""Figs 1-5 (docs/model.md, "Study and figures"), drawn from tables and piles only.
 
 Saved without dates in their metadata so that a rerun is byte-identical.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import matplotlib
 
@@ -16,28 +16,46 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
-from ..analysis.fits import PEAKS  # noqa: E402
+from ..analysis.fits import PeakFit  # noqa: E402
+from ..io import atomic_write  # noqa: E402
 
 COLUMN_WIDTH = 3.4  # inches, one journal column
-STYLE = {"font.size": 8, "axes.labelsize": 9, "legend.fontsize": 7, "lines.linewidth": 1.0,
-         "lines.markersize": 3.5, "savefig.dpi": 200}
+STYLE = {
+    "font.size": 8,
+    "axes.labelsize": 9,
+    "legend.fontsize": 7,
+    "lines.linewidth": 1.0,
+    "lines.markersize": 3.5,
+    "savefig.dpi": 200,
+}
 
 
 def save(fig, outputs: Sequence[str | Path]) -> None:
-    from ..pile import atomic_write
-
     for out in outputs:
         out = str(out)
-        meta = {"CreationDate": None} if out.endswith(".pdf") else ({"Software": None} if out.endswith(".png") else None)
+        meta = (
+            {"CreationDate": None} if out.endswith(".pdf") else ({"Software": None} if out.endswith(".png") else None)
+        )
         fmt = Path(out).suffix.lstrip(".")
-        atomic_write(out, lambda tmp: fig.savefig(tmp, format=fmt, metadata=meta, bbox_inches="tight"))
+        atomic_write(
+            out, lambda tmp, fmt=fmt, meta=meta: fig.savefig(tmp, format=fmt, metadata=meta, bbox_inches="tight")
+        )
     plt.close(fig)
 
 
 def _disks(ax, x, y, d, color, edge="none", lw=0.0, zorder=1):
-    coll = EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=np.column_stack([x, y]),
-                             offset_transform=ax.transData, facecolors=color, edgecolors=edge, linewidths=lw,
-                             zorder=zorder)
+    coll = EllipseCollection(
+        d,
+        d,
+        np.zeros_like(d),
+        units="xy",
+        offsets=np.column_stack([x, y]),
+        offset_transform=ax.transData,
+        facecolors=color,
+        edgecolors=edge,
+        linewidths=lw,
+        zorder=zorder,
+    )
     ax.add_collection(coll)
 
 
@@ -69,8 +87,14 @@ def fig1(pile, snapshots: list[dict], outputs, style: dict | None = None) -> Non
             in_arch = gr["grain"].isin(arch).to_numpy() if arch is not None else np.zeros(len(gr), bool)
             _disks(ax, gr["x"].to_numpy()[~in_arch], gr["y"].to_numpy()[~in_arch], gr["d"].to_numpy()[~in_arch], "0.55")
             if in_arch.any():
-                _disks(ax, gr["x"].to_numpy()[in_arch], gr["y"].to_numpy()[in_arch], gr["d"].to_numpy()[in_arch],
-                       "tab:red", zorder=2)
+                _disks(
+                    ax,
+                    gr["x"].to_numpy()[in_arch],
+                    gr["y"].to_numpy()[in_arch],
+                    gr["d"].to_numpy()[in_arch],
+                    "tab:red",
+                    zorder=2,
+                )
                 inset = ax.inset_axes([0.74, 0.50, 0.25, 0.48])  # in the headroom, right of the peak
                 a = gr[in_arch]
                 _disks(inset, a["x"].to_numpy(), a["y"].to_numpy(), a["d"].to_numpy(), "tab:red", "k", 0.4)
@@ -85,8 +109,12 @@ def fig1(pile, snapshots: list[dict], outputs, style: dict | None = None) -> Non
                 inset.set_title("arch", fontsize=6, pad=1)
             _floor(ax, length, snap["w"])
             label = "arch" if in_arch.any() else "no arch"
-            ax.set_title(f"({chr(98 + k)}) w = {snap['w']:g}: s = {snap['avalanche_size']}, "
-                         f"h/L = {snap['centre_height'] / length:.3f}, {label}", fontsize=8, loc="left")
+            ax.set_title(
+                f"({chr(98 + k)}) w = {snap['w']:g}: s = {snap['avalanche_size']}, "
+                f"h/L = {snap['centre_height'] / length:.3f}, {label}",
+                fontsize=8,
+                loc="left",
+            )
         for ax in axes:
             ax.set_aspect("equal")
             ax.set_xlim(-length / 2 - 1, length / 2 + 1)
@@ -120,8 +148,16 @@ def _per_length(ax, table, column, lo, hi, label):
     colours = plt.cm.plasma(np.linspace(0, 0.85, len(lengths)))
     for length, c in zip(lengths, colours):
         t = table[table["L"] == length].sort_values("w")
-        ax.errorbar(t["w"], t[column], yerr=[t[column] - t[lo], t[hi] - t[column]], fmt="o", color=c,
-                    capsize=1.5, elinewidth=0.6, label=f"L = {length:g}")
+        ax.errorbar(
+            t["w"],
+            t[column],
+            yerr=[t[column] - t[lo], t[hi] - t[column]],
+            fmt="o",
+            color=c,
+            capsize=1.5,
+            elinewidth=0.6,
+            label=f"L = {length:g}",
+        )
     ax.set_xlabel(r"outlet width $w/\bar d$")
     ax.set_ylabel(label)
     return dict(zip(lengths, colours))
@@ -148,13 +184,19 @@ def fig4(heights: pd.DataFrame, peaks: pd.DataFrame, outputs, style: dict | None
             if not p["ok"]:
                 continue
             c = colours.get(p["L"], "k")
-            # the curve is drawn where it was fitted: within the window around the maximum
-            t = heights[heights["L"] == p["L"]]
-            w_max = float(t.loc[t["sigma_h_over_L"].idxmax(), "w"])
-            half = p.get("window", None)
-            lo, hi = (t["w"].min(), t["w"].max()) if half is None or not np.isfinite(half) else (w_max - half, w_max + half)
-            grid = np.linspace(max(lo, t["w"].min()), min(hi, t["w"].max()), 300)
-            ax.plot(grid, PEAKS[p["model"]](grid, p["amplitude"], p["w_c"], p["width"], p["base"]), color=c, lw=0.9)
+            # the curve is drawn where it was fitted
+            fit = PeakFit(
+                p["model"],
+                p["amplitude"],
+                p["w_c"],
+                p["width"],
+                p["base"],
+                p["chi2_per_dof"],
+                True,
+                p["fit_w_lo"],
+                p["fit_w_hi"],
+            )
+            ax.plot(*fit.curve_grid(), color=c, lw=0.9)
             ax.axvline(p["w_c"], color=c, lw=0.5, ls=":")
         ax.legend(frameon=False)
         save(fig, outputs)
@@ -166,16 +208,29 @@ def fig5(peaks: pd.DataFrame, critical: dict, outputs, style: dict | None = None
         fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, 2.6))
         ok = peaks[peaks["ok"]]
         x = 1.0 / ok["L"].to_numpy(float)
-        ax.errorbar(x, ok["w_c"], yerr=[ok["w_c"] - ok["w_c_lo"], ok["w_c_hi"] - ok["w_c"]], fmt="o", color="k",
-                    capsize=2, label=r"$w_c(L)$")
+        ax.errorbar(
+            x,
+            ok["w_c"],
+            yerr=[ok["w_c"] - ok["w_c_lo"], ok["w_c_hi"] - ok["w_c"]],
+            fmt="o",
+            color="k",
+            capsize=2,
+            label=r"$w_c(L)$",
+        )
         if critical.get("ok"):
             grid = np.linspace(0, max(x.max() if x.size else 0.05, 0.01) * 1.05, 50)
             ax.plot(grid, critical["w_c_inf"] + critical["slope"] * grid, color="tab:blue", lw=0.9, label="linear fit")
-            ax.errorbar([0.0], [critical["w_c_inf"]],
-                        yerr=[[critical["w_c_inf"] - critical["w_c_inf_lo"]], [critical["w_c_inf_hi"] - critical["w_c_inf"]]],
-                        fmt="s", color="tab:blue", capsize=2,
-                        label=rf"$w_c(\infty) = {critical['w_c_inf']:.2f}^{{+{critical['w_c_inf_hi'] - critical['w_c_inf']:.2f}}}"
-                              rf"_{{-{critical['w_c_inf'] - critical['w_c_inf_lo']:.2f}}}$")
+            ax.errorbar(
+                [0.0],
+                [critical["w_c_inf"]],
+                yerr=[[critical["w_c_inf"] - critical["w_c_inf_lo"]], [critical["w_c_inf_hi"] - critical["w_c_inf"]]],
+                fmt="s",
+                color="tab:blue",
+                capsize=2,
+                label=rf"$w_c(\infty) = {critical['w_c_inf']:.2f}"
+                rf"^{{+{critical['w_c_inf_hi'] - critical['w_c_inf']:.2f}}}"
+                rf"_{{-{critical['w_c_inf'] - critical['w_c_inf_lo']:.2f}}}$",
+            )
         ax.set_xlim(left=-0.002)
         ax.set_xlabel(r"$1/L$")
         ax.set_ylabel(r"$w_c/\bar d$")

@@ -22,8 +22,13 @@ def work_precision(table: pd.DataFrame, outputs) -> None:
             g = g.dropna(subset=["error", "wall_s"]).sort_values("wall_s")
             axes[0].loglog(g["wall_s"], g["error"], "o-", label=obs.replace("_", " "))
             for _, r in g.iterrows():
-                axes[0].annotate(f"$t_c$/{1 / r['dt_over_tc']:.0f}", (r["wall_s"], r["error"]), fontsize=5,
-                                 textcoords="offset points", xytext=(2, 2))
+                axes[0].annotate(
+                    f"$t_c$/{1 / r['dt_over_tc']:.0f}",
+                    (r["wall_s"], r["error"]),
+                    fontsize=5,
+                    textcoords="offset points",
+                    xytext=(2, 2),
+                )
         axes[0].set_xlabel("wall time (s)")
         axes[0].set_ylabel("relative error vs analytic")
         axes[0].set_title(r"knob: $\Delta t$ ($t_c/5 \ldots t_c/100$)", fontsize=8)
@@ -39,8 +44,13 @@ def work_precision(table: pd.DataFrame, outputs) -> None:
             g = g.sort_values("wall_s")
             axes[2].loglog(g["wall_s"], g["error"].clip(lower=1e-17), "o-", label=obs.replace("_", " "))
             for _, r in g.iterrows():
-                axes[2].annotate(f"x{r['value']:g}", (r["wall_s"], max(r["error"], 1e-17)), fontsize=5,
-                                 textcoords="offset points", xytext=(2, 2))
+                axes[2].annotate(
+                    f"x{r['value']:g}",
+                    (r["wall_s"], max(r["error"], 1e-17)),
+                    fontsize=5,
+                    textcoords="offset points",
+                    xytext=(2, 2),
+                )
         axes[2].set_xlabel("wall time to equilibrium (s)")
         axes[2].set_ylabel("residual / weight")
         axes[2].set_title("knob: equilibrium thresholds (x default)", fontsize=8)
@@ -59,14 +69,27 @@ def statistical_accuracy(table: pd.DataFrame, outputs) -> None:
             sel = table[(table["observable"] == obs) & ((table["w"] == w) if np.isfinite(w) else table["w"].isna())]
             ref = sel[(sel["knob"] == "dt_safety") & (sel["value"] == ref_value)]
             if len(ref):
-                ax.axhspan(ref["lo"].iloc[0], ref["hi"].iloc[0], color="0.85", label=f"reference dt_safety={ref_value:g}")
+                ax.axhspan(
+                    ref["lo"].iloc[0], ref["hi"].iloc[0], color="0.85", label=f"reference dt_safety={ref_value:g}"
+                )
             for knob, marker in (("dt_safety", "o"), ("discharge_thresholds", "s")):
                 k = sel[sel["knob"] == knob]
-                ax.errorbar(k["cpu_s"], k["mean"], yerr=[k["mean"] - k["lo"], k["hi"] - k["mean"]], fmt=marker,
-                            capsize=2, label=knob.replace("_", " "))
+                ax.errorbar(
+                    k["cpu_s"],
+                    k["mean"],
+                    yerr=[k["mean"] - k["lo"], k["hi"] - k["mean"]],
+                    fmt=marker,
+                    capsize=2,
+                    label=knob.replace("_", " "),
+                )
                 for _, r in k.iterrows():
-                    ax.annotate(f"{r['value']:g}", (r["cpu_s"], r["mean"]), fontsize=5, textcoords="offset points",
-                                xytext=(3, 3))
+                    ax.annotate(
+                        f"{r['value']:g}",
+                        (r["cpu_s"], r["mean"]),
+                        fontsize=5,
+                        textcoords="offset points",
+                        xytext=(3, 3),
+                    )
             ax.set_xscale("log")
             ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
             ax.set_xlabel("CPU (s)")
@@ -87,7 +110,9 @@ def critical_width_vs_piles(table: pd.DataFrame, outputs) -> None:
             piles = table[table["quantity"] == "w_c(L)"].groupby("fraction")["piles"].max()
             ax.loglog(piles.loc[inf["fraction"]].to_numpy(), inf["bootstrap_se"], "s-k", label=r"$w_c(\infty)$")
             x = piles.to_numpy(float)
-            ax.loglog(x, inf["bootstrap_se"].iloc[-1] * np.sqrt(x.max() / x), ":", color="0.5", label=r"$\propto n^{-1/2}$")
+            ax.loglog(
+                x, inf["bootstrap_se"].iloc[-1] * np.sqrt(x.max() / x), ":", color="0.5", label=r"$\propto n^{-1/2}$"
+            )
         ax.set_xlabel("piles per L")
         ax.set_ylabel("bootstrap standard error")
         ax.legend(frameon=False)

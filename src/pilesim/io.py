@@ -1,0 +1,184 @@
+"""Every file pilesim reads or writes: atomic writes, tables, JSON, text, and
+the bank format.
+
+Writes are atomic: a file appears complete under its final name or not at
+all (a temporary file beside it is moved into place).  Parquet tables are the
+currency between workflow rules.  A bank file holds many piles, one row per
+pile with list columns (an exact float64 round trip), and carries a format tag
+in its schema metadata so that a foreign file is recognised.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Callable, Iterable
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from .errors import PileFileError
+from .pile import Pile
+
+PathLike = str | os.PathLike
+
+BANK_FORMAT_KEY = b"pilesim.format"
+BANK_FORMAT = b"pile-bank/1"
+
+_BANK_SCHEMA = pa.schema(
+    [
+        ("pile_id", pa.int64()),
+        ("meta", pa.string()),
+        ("x", pa.list_(pa.float64())),
+        ("y", pa.list_(pa.float64())),
+        ("d", pa.list_(pa.float64())),
+        ("pair_i", pa.list_(pa.int32())),
+        ("pair_j", pa.list_(pa.int32())),
+        ("pair_spring", pa.list_(pa.float64())),
+        ("floor_i", pa.list_(pa.int32())),
+        ("floor_site", pa.list_(pa.int32())),
+        ("floor_spring", pa.list_(pa.float64())),
+    ],
+    metadata={BANK_FORMAT_KEY: BANK_FORMAT},
+)
+
+
+BENCH_FIXTURE = "bench_pile_L75.parquet"
+
+
+def fixture_path() -> str:
+    """The standard benchmark scene's pile (package data): an L = 75 bank pile made by ``deposit(75, seed=1)``."""
+    return str(resources.files("pilesim") / "data" / BENCH_FIXTURE)
+
+
+# ---------------------------------------------------------------------- atomic writes
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def atomic_write(path: PathLike, write: Callable[[str], Any]) -> None:
+    """Call ``write(tmp_path)``, then move the result into place: no half-written outputs.
+
+    The file gets the permissions a plain ``open(path, "w")`` would give
+    (0666 less the umask), not the 0600 of a temporary file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        write(tmp)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_text(text: str, path: PathLike) -> None:
+    atomic_write(path, lambda tmp: Path(tmp).write_text(text))
+
+
+def write_json(obj, path: PathLike) -> None:
+    write_text(json.dumps(obj, indent=2, sort_keys=True) + "\n", path)
+
+
+def read_json(path: PathLike):
+    with open(path) as fh:
+        return json.load(fh)
+
+
+def write_csv(df: pd.DataFrame, path: PathLike) -> None:
+    """A CSV with six significant digits: what the verification and summary tables show."""
+    atomic_write(path, lambda tmp: df.to_csv(tmp, index=False, float_format="%.6g"))
+
+
+# ---------------------------------------------------------------------- tables
+def write_table(df: pd.DataFrame, path: PathLike) -> None:
+    atomic_write(path, lambda tmp: df.to_parquet(tmp, index=False, compression="zstd"))
+
+
+def read_table(path: PathLike) -> pd.DataFrame:
+    return pd.read_parquet(path)
+
+
+def read_tables(paths: Iterable[PathLike]) -> pd.DataFrame:
+    """The parquet tables at ``paths``, one after the other."""
+    return pd.concat([read_table(p) for p in paths], ignore_index=True)
+
+
+# ---------------------------------------------------------------------- the bank format
+def _bank_row(pile: Pile) -> dict[str, Any]:
+    pc, fc = pile.pair_contacts(), pile.floor_contacts()
+    return {
+        "pile_id": pile.pile_id,
+        "meta": json.dumps(pile.meta, sort_keys=True),
+        "x": pile.grains["x"].to_numpy(np.float64),
+        "y": pile.grains["y"].to_numpy(np.float64),
+        "d": pile.grains["d"].to_numpy(np.float64),
+        "pair_i": pc["i"].to_numpy(np.int32),
+        "pair_j": pc["j"].to_numpy(np.int32),
+        "pair_spring": pc["spring"].to_numpy(np.float64),
+        "floor_i": fc["i"].to_numpy(np.int32),
+        "floor_site": fc["j"].to_numpy(np.int32),
+        "floor_spring": fc["spring"].to_numpy(np.float64),
+    }
+
+
+def _pile_of_row(row: dict[str, Any]) -> Pile:
+    grains = pd.DataFrame({k: np.asarray(row[k], dtype=np.float64) for k in ("x", "y", "d")})
+    npair, nfloor = len(row["pair_i"]), len(row["floor_i"])
+    contacts = pd.DataFrame(
+        {
+            "kind": ["pair"] * npair + ["floor"] * nfloor,
+            "i": np.concatenate([np.asarray(row["pair_i"], np.int64), np.asarray(row["floor_i"], np.int64)]),
+            "j": np.concatenate([np.asarray(row["pair_j"], np.int64), np.asarray(row["floor_site"], np.int64)]),
+            "spring": np.concatenate(
+                [np.asarray(row["pair_spring"], np.float64), np.asarray(row["floor_spring"], np.float64)]
+            ),
+        }
+    )
+    return Pile(grains=grains, contacts=contacts, meta=json.loads(row["meta"]))
+
+
+def write_bank(piles: Iterable[Pile], path: PathLike) -> None:
+    """A bank file: one row per pile."""
+    rows = [_bank_row(p) for p in piles]
+    columns = {name: [r[name] for r in rows] for name in _BANK_SCHEMA.names}
+    table = pa.Table.from_pydict(columns, schema=_BANK_SCHEMA)
+    atomic_write(path, lambda tmp: pq.write_table(table, tmp, compression="zstd"))
+
+
+def read_bank(path: PathLike) -> list[Pile]:
+    """Every pile of a bank file; PileFileError for a damaged or foreign file."""
+    try:
+        table = pq.read_table(path)
+    except FileNotFoundError:
+        raise
+    except Exception as exc:  # pyarrow raises several types for damaged files
+        raise PileFileError(f"{path}: not a readable parquet file ({exc})") from exc
+    metadata = table.schema.metadata or {}
+    if metadata.get(BANK_FORMAT_KEY) != BANK_FORMAT or set(_BANK_SCHEMA.names) - set(table.column_names):
+        raise PileFileError(f"{path}: not a pilesim pile bank (format tag missing or columns differ)")
+    return [_pile_of_row(row) for row in table.to_pylist()]
+
+
+def read_pile(path: PathLike, pile_id: int | None = None) -> Pile:
+    """The pile ``pile_id`` of a bank file (None: the file must hold exactly one)."""
+    piles = read_bank(path)
+    if pile_id is None:
+        if len(piles) != 1:
+            raise PileFileError(f"{path}: holds {len(piles)} piles; name one with pile_id")
+        return piles[0]
+    for p in piles:
+        if p.pile_id == pile_id:
+            return p
+    raise PileFileError(f"{path}: no pile with id {pile_id}")

@@ -1,0 +1,25 @@
+"""The verification target's own settings: the one place their defaults are written."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class VerificationSettings:
+    """``length``, ``piles``, ``widths``: the statistical-accuracy study (widths below,
+    near and above the transition at L = 25); ``stiff_kn``, ``kt_over_kn``: the
+    stiff contacts of the stability study; ``leaves_out_steps``,
+    ``free_fall_length``, ``seeds``: the sizes of the leaves-out study."""
+
+    length: float = 25.0
+    piles: int = 8
+    widths: tuple[float, ...] = (1.5, 2.0, 3.0)
+    stiff_kn: tuple[float, ...] = (1.0e3, 1.0e4, 1.0e5, 1.0e6)
+    kt_over_kn: tuple[float, ...] = (0.75, 1.0)
+    leaves_out_steps: int = 20000
+    free_fall_length: float = 25.0
+    seeds: int = 4
+
+
+DEFAULTS = VerificationSettings()
