@@ -3,17 +3,22 @@
 # of piles -> one discharge per outlet width -> statistics -> Figs 1-5.
 from snakemake.utils import min_version, validate
 
+from pilesim.config import numbers_from_text
+
 min_version("9.0")
 
 
-# --configfile FILE replaces the default instead of being merged into it:
-# keys a study omits take the package defaults, never the default study's values.
-if not workflow.overwrite_configfiles:
-
-    configfile: "config/config.yaml"
+# The default study; --configfile and --config update it, key by key (Snakemake's
+# documented behaviour); --replace-workflow-config replaces it instead.
+configfile: "config/config.yaml"
 
 
+# items of --config lists and mappings arrive as text: read numbers as numbers
+config.update(numbers_from_text(config))
 validate(config, "config/schema.yaml")
+
+
+report: "workflow/report/workflow.rst"
 
 
 include: "workflow/rules/common.smk"
@@ -23,6 +28,29 @@ include: "workflow/rules/statistics.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/verification.smk"
+include: "workflow/rules/movies.smk"
+
+
+# Cheap rules run where Snakemake runs, never as cluster jobs: the targets, the
+# tables gathered from the chunks, the statistics, the figures and the report.
+localrules:
+    all,
+    deposit_bank_table,
+    discharge_table,
+    statistics_cdf,
+    statistics_heights,
+    statistics_peaks,
+    statistics_critical_width,
+    statistics_summary,
+    figures_fig1,
+    figures_fig1_forces,
+    figures_fig2,
+    figures_fig3,
+    figures_fig4,
+    figures_fig5,
+    report_config,
+    verification_figures,
+    verification,
 
 
 rule all:

@@ -47,11 +47,11 @@ properties:
       mu: {type: number, minimum: 0}
       damping_ratio: {type: number, minimum: 0}
       clip_tensile: {type: boolean}
-      gravity: {type: number, minimum: 0}
+      gravity: {type: number, exclusiveMinimum: 0, description: the workflow rains grains; it needs gravity}
       diameter_min: {type: number, exclusiveMinimum: 0}
       diameter_max: {type: number, exclusiveMinimum: 0}
       dt: {type: [number, "null"], exclusiveMinimum: 0}
-      dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1}
+      dt_safety: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       skin: {type: number, exclusiveMinimum: 0}
       max_overlap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.3}
       removal_depth: {type: number, exclusiveMinimum: 0}
@@ -102,6 +102,16 @@ properties:
       leaves_out_steps: {type: integer, minimum: 100}
       free_fall_length: {type: number, exclusiveMinimum: 0}
       seeds: {type: integer, minimum: 2}
+  limits:
+    description: >
+      sane upper bounds that stop a mistyped value before it runs for days or
+      hangs building the job graph; raise them to lift them
+    type: object
+    additionalProperties: false
+    properties:
+      max_length: {type: number, exclusiveMinimum: 0}
+      max_widths: {type: integer, minimum: 1}
+      max_piles: {type: integer, minimum: 1}
   figures:
     type: object
     additionalProperties: false
@@ -110,7 +120,7 @@ properties:
         type: object
         additionalProperties: false
         properties:
-          length: {type: number}
+          length: {type: [number, "null"], description: "the L shown; null: the largest L run"}
           widths: {type: array, items: {type: number, minimum: 0}}
           pile: {type: integer, minimum: 0}
           style: {type: object}
@@ -118,8 +128,8 @@ properties:
         type: object
         additionalProperties: false
         properties:
-          length: {type: number}
-          widths: {type: [array, "null"], items: {type: number}}
+          length: {type: [number, "null"], description: "the L shown; null: the largest L run"}
+          widths: {type: [array, "null"], items: {type: number}, description: "null: every width run"}
           style: {type: object}
       fig3: {$ref: "#/$defs/figure"}
       fig4: {$ref: "#/$defs/figure"}

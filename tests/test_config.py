@@ -123,3 +123,102 @@ def test_the_same_values_in_another_key_order_resolve_to_the_same_spelling():
     a = _config(params={"kn": 2000.0, "mu": 0.5}, statistics={"peak": "lorentzian", "bootstrap": 50})
     b = _config(statistics={"bootstrap": 50, "peak": "lorentzian"}, params={"mu": 0.5, "kn": 2000.0})
     assert repr(resolve(a)) == repr(resolve(b))
+
+
+@pytest.mark.parametrize(
+    "changes,key,admissible",
+    [
+        # values the schema let through that no job can run (issue: each failed only inside a job, or hung)
+        ({"params": {"gravity": 0}}, "params.gravity", "> 0"),
+        ({"params": {"dt": 0.02}}, "params.dt", "choose dt <"),
+        ({"lengths": [1000000]}, "lengths", "limits.max_length"),
+        ({"widths": {"min": 1.0, "max": 1.0e7, "step": 0.2}}, "widths", "limits.max_widths"),
+        ({"piles": {10: 200000}, "chunk_size": 2}, "piles", "limits.max_piles"),
+        # unclear messages before a job
+        ({"widths": {"min": 1.0, "max": float("inf"), "step": 1.0}}, "widths.max", "finite"),
+        ({"widths": {"min": float("nan"), "max": 3.0, "step": 1.0}}, "widths.min", "finite"),
+        ({"figures": {"fig1": {"pile": 9}}}, "figures.fig1.pile", "0 .. 3"),
+        ({"figures": {"fig1": {"length": 75}}}, "figures.fig1.length", "not among the lengths run"),
+        ({"lengths": [10, 10.00001], "piles": {10: 4, 10.00001: 4}}, "lengths", "L10"),
+    ],
+)
+def test_unrunnable_values_are_refused_naming_the_key_and_the_range(changes, key, admissible):
+    with pytest.raises(ValueError, match=f"'{key}'") as err:
+        check_config(_config(**changes))
+    assert admissible in str(err.value)
+
+
+def test_dt_safety_of_one_is_refused():
+    # the engine refuses a step equal to the bound: 1 is not admissible
+    with pytest.raises(ValueError, match=r"dt_safety must be in \(0, 1\)"):
+        check_config(_config(params={"dt_safety": 1.0}))
+
+
+def test_limits_can_be_lifted():
+    check_config(_config(lengths=[1200], piles={1200: 4}, limits={"max_length": 2000}))
+
+
+def test_numbers_given_as_text_on_the_command_line_are_numbers():
+    from pilesim.config import numbers_from_text
+
+    # snakemake --config lengths=[10] 'widths={min: 1.0, max: 3.0, step: 1.0}' hands these over
+    given = {"lengths": ["10"], "widths": {"min": "1.0", "max": "3.0", "step": "1"}, "statistics": {"peak": "gaussian"}}
+    cfg = numbers_from_text(given)
+    assert cfg["lengths"] == [10] and cfg["widths"] == {"min": 1.0, "max": 3.0, "step": 1}
+    assert cfg["statistics"]["peak"] == "gaussian"
+    check_config(_config(**{k: cfg[k] for k in ("lengths", "widths")}))
+
+
+def test_the_default_study_reordered_resolves_to_the_same_spelling():
+    # what the rules receive as params: the same values in another key order must not rerun anything
+    from pathlib import Path
+
+    import yaml
+
+    from pilesim.config import resolve
+
+    study = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "config.yaml").read_text())
+
+    def reverse(value):
+        return {k: reverse(value[k]) for k in reversed(list(value))} if isinstance(value, dict) else value
+
+    resorted = yaml.safe_load(yaml.safe_dump(study, sort_keys=True))
+    assert repr(resolve(study)) == repr(resolve(resorted)) == repr(resolve(reverse(study)))
+
+
+def test_config_readme_describes_every_key_with_the_package_default():
+    import re
+    from pathlib import Path
+
+    import yaml
+
+    from pilesim.config import resolve
+
+    text = (Path(__file__).resolve().parents[1] / "config" / "README.md").read_text()
+    rows = {}
+    for line in text.splitlines():
+        m = re.match(r"\| `([\w.]+)`[^|]* \| ([^|]*) \|", line)
+        if m:
+            rows[m.group(1)] = m.group(2).strip()
+    resolved = resolve(_config())
+
+    def leaves(d, prefix=""):
+        for k, v in d.items():
+            if isinstance(v, dict) and k not in ("style", "piles"):
+                yield from leaves(v, f"{prefix}{k}.")
+            else:
+                yield f"{prefix}{k}", v
+
+    for key, value in leaves(resolved):
+        if key.endswith(".style") or key in (
+            "lengths",
+            "widths.min",
+            "widths.max",
+            "widths.step",
+            "piles",
+            "chunk_size",
+            "seed",
+        ):
+            continue
+        assert key in rows, f"config/README.md does not describe {key}"
+        assert yaml.safe_load(rows[key]) == value, f"{key}: README says {rows[key]}, the package {value!r}"

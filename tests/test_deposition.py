@@ -88,3 +88,22 @@ def test_floor_too_short_to_hold_a_grain_gives_an_empty_pile():
 def test_bad_length(length):
     with pytest.raises(ValueError, match="L must be"):
         deposit(length, 1)
+
+
+@pytest.mark.parametrize("seed", [1.5, None, -1, True, "3"])
+def test_a_seed_that_is_not_a_whole_number_is_refused_by_name(seed):
+    # 1.5 used to give the pile of seed 1 silently
+    with pytest.raises(ValueError, match="seed must be an integer >= 0"):
+        deposit(5.0, seed)
+
+
+def test_a_bad_pile_id_is_refused_by_name():
+    with pytest.raises(ValueError, match="pile_id must be an integer >= 0"):
+        deposit(5.0, 1, pile_id=-2)
+
+
+def test_deposit_without_gravity_is_refused():
+    from pilesim import Params
+
+    with pytest.raises(ValueError, match="gravity > 0"):
+        deposit(5.0, 1, Params(gravity=0.0))

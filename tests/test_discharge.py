@@ -77,3 +77,9 @@ def test_frictionless_discharge_runs():
 def test_bad_width(pile, w):
     with pytest.raises(ValueError, match="outlet width"):
         discharge(pile, w)
+
+
+@pytest.mark.parametrize("not_a_pile", [None, 3, "results/L75/piles/chunk0.parquet"])
+def test_discharge_of_something_that_is_not_a_pile_names_the_argument(not_a_pile):
+    with pytest.raises(TypeError, match="pile must be a pilesim.Pile"):
+        discharge(not_a_pile, 3.0)

@@ -26,7 +26,7 @@ def test_no_tracked_file_points_outside_the_repository():
             text = path.read_text()
         except UnicodeDecodeError:
             continue
-        if needle in text or "shared/MODEL" in text:
+        if needle in text or "shared/" + "MODEL" in text:
             offenders.append(str(path.relative_to(REPO)))
     assert offenders == []
 

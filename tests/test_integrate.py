@@ -55,12 +55,26 @@ def test_initial_overlap_beyond_the_limit_is_a_stability_error():
 
 
 def test_blow_up_stops_with_an_error_naming_scene_and_parameters():
-    # a legal but huge velocity makes the state non-finite: the run stops, nothing is returned
-    sim = Simulation([[0.0, 0.0]], [1.0], velocities=[[1e300, 0.0]], params=Params(gravity=0.0), name="runaway")
+    # a huge spin (speeds are refused on input, below) makes the state non-finite: the run stops
+    sim = Simulation([[0.0, 0.0]], [1.0], spins=[1e300], params=Params(gravity=0.0), name="runaway")
     with pytest.raises(StabilityError) as err:
         sim.run(1.0)
     msg = str(err.value)
     assert "'runaway'" in msg and "kn=1000" in msg and "dt=" in msg and "grain 0" in msg
+
+
+def test_a_grain_too_fast_to_resolve_is_refused_on_input():
+    # at 1e6 d per unit time a grain would cross its neighbour between two force evaluations
+    pair = [[-0.6, 0.0], [0.6, 0.0]]
+    with pytest.raises(StabilityError, match="'bullet'.*speed 1e\\+06.*radius"):
+        Simulation(pair, [1.0, 1.0], velocities=[[1e6, 0.0], [0.0, 0.0]], params=Params(gravity=0.0), name="bullet")
+    sim = Simulation(pair, [1.0, 1.0], params=Params(gravity=0.0), name="bullet")
+    with pytest.raises(StabilityError, match="'bullet'"):
+        sim.set_velocities([[1e6, 0.0], [0.0, 0.0]])
+    with pytest.raises(StabilityError, match="'bullet'"):
+        sim.add_grains([[0.0, 5.0]], [1.0], velocities=[[0.0, -1e6]])
+    # the fastest grain of the paper's protocol, falling from y = L = 125, is well inside the limit
+    sim.add_grains([[0.0, 5.0]], [1.0], velocities=[[0.0, -((2 * 125.0) ** 0.5)]])
 
 
 @pytest.mark.parametrize("zeta", [0.0, 0.5, 1.0])

@@ -49,12 +49,14 @@ def test_damaged_and_foreign_files_are_named(tmp_path, piles):
 
 def test_writes_are_atomic(tmp_path, piles, monkeypatch):
     path = tmp_path / "bank.parquet"
-    import pyarrow.parquet as pq
+    from pathlib import Path
 
-    def boom(*a, **k):
+    def boom(self, data):
+        with open(self, "wb") as fh:
+            fh.write(data[:100])  # half written, then the disk fills
         raise OSError("disk full")
 
-    monkeypatch.setattr(pq, "write_table", boom)
+    monkeypatch.setattr(Path, "write_bytes", boom)
     with pytest.raises(OSError):
         write_bank(piles, path)
     assert list(tmp_path.iterdir()) == []  # neither the file nor a temporary is left
@@ -74,3 +76,54 @@ def test_restored_pile_stays_at_rest_because_the_springs_travel_with_it(piles, t
     sim = restore(bare)
     sim.run(10.0)
     assert np.max(np.abs(sim.positions[: pile.n] - before[: sim.n]) if sim.n == pile.n else 1.0) > 1e-4
+
+
+def test_outputs_respect_the_umask(tmp_path, piles):
+    # a group reading results on a shared file system needs more than the 0600 of a temporary file
+    import os
+
+    old = os.umask(0o022)
+    try:
+        write_bank([piles[0]], tmp_path / "a.parquet")
+        assert (tmp_path / "a.parquet").stat().st_mode & 0o777 == 0o644
+        os.umask(0o002)
+        write_bank([piles[0]], tmp_path / "b.parquet")
+        assert (tmp_path / "b.parquet").stat().st_mode & 0o777 == 0o664
+    finally:
+        os.umask(old)
+
+
+def _flips(data: bytes, rng, count: int):
+    """``count`` copies of ``data``, each with one byte changed (XOR with a random non-zero mask)."""
+    positions = rng.choice(len(data), size=min(count, len(data)), replace=False)
+    for pos in positions:
+        damaged = bytearray(data)
+        damaged[pos] ^= int(rng.integers(1, 256))
+        yield int(pos), bytes(damaged)
+
+
+def test_every_single_byte_flip_in_a_bank_or_a_table_is_detected_on_read(tmp_path, piles):
+    # about half of the single-bit flips in a bank's x/y pages used to read back as moved grains
+    from pilesim.errors import DamagedFileError
+    from pilesim.io import read_table, write_table
+
+    rng = np.random.default_rng(2024)
+    bank, table = tmp_path / "bank.parquet", tmp_path / "table.parquet"
+    write_bank(piles[:2], bank)
+    write_table(pd.DataFrame({"pile_id": [0, 1, 2], "centre_height": [0.1, 0.2, 0.0]}), table)
+    for path, read in ((bank, read_bank), (table, read_table)):
+        good = path.read_bytes()
+        damaged_path = tmp_path / f"damaged_{path.name}"
+        tried = 0
+        # a random sample of the whole file, and every byte of the footer
+        footer = range(max(len(good) - 400, 0), len(good))
+        for _pos, data in list(_flips(good, rng, 300)) + [
+            (p, good[:p] + bytes([good[p] ^ 0x5A]) + good[p + 1 :]) for p in footer
+        ]:
+            damaged_path.write_bytes(data)
+            with pytest.raises(DamagedFileError, match=f"damaged_{path.name}.*[Dd]elete it and rerun"):
+                read(damaged_path)
+            tried += 1
+        assert tried > 600
+        damaged_path.write_bytes(good)
+        read(damaged_path)  # the intact bytes read as before

@@ -62,9 +62,12 @@ def test_critical_width_error_shrinks_with_piles():
             for w in np.arange(1.0, 6.01, 0.25):
                 p_clog = 1.0 / (1.0 + np.exp((w - wc) / 0.5))
                 h = rng.normal(0.2, 0.02) if rng.random() < p_clog else 0.0
-                rows.append({"L": length, "w": w, "pile_id": pile, "centre_height_over_L": h, "wall_s": 0.1})
+                rows.append({"L": length, "w": w, "pile_id": pile, "centre_height_over_L": h})
     d = pd.DataFrame(rows)
-    banks = pd.DataFrame([{"L": L, "pile_id": k, "wall_s": 1.0} for L in (20.0, 40.0) for k in range(80)])
-    t = v.critical_width_vs_piles(d, banks, fractions=(0.25, 1.0), replicates=100)
+    discharge_times = d[["L", "w", "pile_id"]].assign(wall_s=0.1)
+    deposit_times = pd.DataFrame([{"L": L, "pile_id": k, "wall_s": 1.0} for L in (20.0, 40.0) for k in range(80)])
+    t = v.critical_width_vs_piles(d, deposit_times, discharge_times, fractions=(0.25, 1.0), replicates=100)
+    cpu = t.loc[t["quantity"] == "w_c(inf)"].set_index("fraction")["cpu_s"]
+    assert cpu[1.0] == pytest.approx(2 * (80 * 1.0 + 80 * 21 * 0.1))  # every pile of both L, all 21 widths
     se = t[t["quantity"] == "w_c(L)"].pivot(index="L", columns="fraction", values="bootstrap_se")
     assert (se[1.0] < se[0.25]).all()

@@ -1,5 +1,8 @@
 # SLURM (snakemake-executor-plugin-slurm): snakemake --workflow-profile profiles/slurm --configfile config/paper.yaml
-# Fill in your account and partition below (or pass --default-resources slurm_account=... slurm_partition=...).
+# The plugin finds your default account and partition itself; set them below (or pass
+# --default-resources slurm_account=... slurm_partition=...) only where your site has no
+# default or you must charge another account.  The cheap rules (tables, statistics,
+# figures, report) are localrules in the Snakefile: they run on the submitting node.
 executor: slurm
 jobs: 200                    # cluster jobs in flight at once
 latency-wait: 60
@@ -11,8 +14,8 @@ slurm-status-command: squeue
 slurm-logdir: logs/slurm
 
 default-resources:
-  slurm_account: "YOUR_ACCOUNT"
-  slurm_partition: "YOUR_PARTITION"
+  # slurm_account: "YOUR_ACCOUNT"
+  # slurm_partition: "YOUR_PARTITION"
   runtime: 30                # minutes
   mem_mb: 1000
   cpus_per_task: 1
@@ -33,12 +36,6 @@ set-resources:
     mem_mb: 1000
   discharge_snapshot:
     runtime: 15
-  statistics_heights:
-    runtime: 60
-    mem_mb: 8000
-  statistics_peaks:
-    runtime: 60
-    mem_mb: 4000
 
 # One cluster job runs 20 discharge chunks one after the other (tens of minutes at
 # paper scale instead of seconds), on one core.

@@ -182,6 +182,79 @@ def against(rev: str, pairs: int, steps: int, dt: float) -> dict:
     }
 
 
+def discharge_split(lengths, widths, piles: int = 1, seed: int = 2010) -> dict:
+    """Where a discharge's time goes, for each L and w: steps of the flow phase (to the last grain
+    that left), of the settling phase after it, and the equilibrium checks (count and their own
+    cost); grains per step; wall time. One pile per L unless ``piles`` says more; compile excluded."""
+    from .deposition import deposit
+    from .discharge import discharge
+    from .equilibrium import equilibrium_figures
+
+    timed_run(read_pile(fixture_path()), Params(dt=1e-3), 10)  # compile first
+    rows = []
+    for length in lengths:
+        bank = [deposit(float(length), seed, pile_id=k) for k in range(piles)]
+        for pile in bank:
+            for w in widths:
+                checks = []
+
+                def record(sim, floor, checks=checks):
+                    t0 = time.perf_counter()
+                    equilibrium_figures(sim)  # what one check costs on this state
+                    checks.append(
+                        (sim.steps_done, sim.left_through_hole + sim.left_over_sides, sim.n, time.perf_counter() - t0)
+                    )
+
+                t0 = time.perf_counter()
+                r = discharge(pile, float(w), on_check=record)
+                wall = time.perf_counter() - t0
+                gone = [c[1] for c in checks]
+                last_exit = next((c[0] for c, g in zip(checks, gone) if g == gone[-1]), 0) if gone else 0
+                check_s = (
+                    float(statistics.median(c[3] for c in checks[1:])) * (len(checks) - 1) if len(checks) > 1 else 0.0
+                )
+                rows.append(
+                    {
+                        "L": float(length),
+                        "w": float(w),
+                        "pile_id": pile.pile_id,
+                        "grains": pile.n,
+                        "avalanche_size": r.avalanche_size,
+                        "side_losses": r.side_losses,
+                        "steps": r.steps,
+                        "flow_steps": int(last_exit),
+                        "settling_steps": int(r.steps - last_exit),
+                        "checks": len(checks) - 1,
+                        "check_s": check_s,
+                        "wall_s": wall,
+                        "grains_per_step": (pile.n + (pile.n - r.avalanche_size - r.side_losses)) / 2,
+                    }
+                )
+    by_length = []
+    for length in lengths:
+        part = [r for r in rows if r["L"] == float(length)]
+        steps = sum(r["steps"] for r in part)
+        by_length.append(
+            {
+                "L": float(length),
+                "discharges": len(part),
+                "grains": statistics.mean(r["grains"] for r in part),
+                "steps_mean": steps / len(part),
+                "flow_share": sum(r["flow_steps"] for r in part) / steps,
+                "settling_share": sum(r["settling_steps"] for r in part) / steps,
+                "check_share_of_wall": sum(r["check_s"] for r in part) / sum(r["wall_s"] for r in part),
+                "wall_s_mean": statistics.mean(r["wall_s"] for r in part),
+            }
+        )
+    return {
+        "benchmark": "discharge_time_split",
+        "rows": rows,
+        "by_length": by_length,
+        "cpu": cpu_model(),
+        "cpus": os.cpu_count(),
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pilesim.bench", description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=100_000)
@@ -192,7 +265,22 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rebuild-fixture", action="store_true", help="deposit the L = 75 fixture pile again")
     ap.add_argument("--against", metavar="REV", help="compare with the engine at git revision REV, run in turn")
     ap.add_argument("--pairs", type=int, default=5, help="with --against: old/new pairs")
+    ap.add_argument("--quick", action="store_true", help="a smoke run: 5 000 steps, one run, no split")
+    ap.add_argument(
+        "--discharge-split",
+        action="store_true",
+        help="where a discharge's time goes (flow, settling, checks) for --lengths x --widths",
+    )
+    ap.add_argument("--lengths", type=float, nargs="+", default=[25, 50, 75, 100, 125])
+    ap.add_argument("--widths", type=float, nargs="+", default=[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0])
+    ap.add_argument("--piles", type=int, default=1, help="with --discharge-split: piles per L")
     args = ap.parse_args(argv)
+    if args.discharge_split:
+        json.dump(discharge_split(args.lengths, args.widths, args.piles), sys.stdout)
+        sys.stdout.write("\n")
+        return 0
+    if args.quick:
+        args.steps, args.runs, args.no_split = 5000, 1, True
     if args.against:
         json.dump(against(args.against, args.pairs, args.steps, args.dt), sys.stdout)
         sys.stdout.write("\n")

@@ -41,9 +41,10 @@ class StatisticsSettings:
 
 @dataclass(frozen=True)
 class Fig1Settings:
-    """The pile shown before and after discharges at ``widths`` (the paper: L = 75, w = 2.2, 4.2, 5.2)."""
+    """The pile shown before and after discharges at ``widths`` (the paper: L = 75,
+    w = 2.2, 4.2, 5.2); ``length`` None: the largest L run."""
 
-    length: float = 75.0
+    length: float | None = None
     widths: tuple[float, ...] = (2.2, 4.2, 5.2)
     pile: int = 0
     style: dict = field(default_factory=dict)
@@ -51,9 +52,9 @@ class Fig1Settings:
 
 @dataclass(frozen=True)
 class Fig2Settings:
-    """F(s) at ``length`` for ``widths`` (None: every width run)."""
+    """F(s) at ``length`` (None: the largest L run) for ``widths`` (None: every width run)."""
 
-    length: float = 75.0
+    length: float | None = None
     widths: tuple[float, ...] | None = None
     style: dict = field(default_factory=dict)
 
@@ -63,6 +64,16 @@ class FigureStyle:
     """Figs 3-5: matplotlib rcParams for that figure only."""
 
     style: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Sane upper bounds that stop a mistyped value before it runs for days
+    (or hangs building the job graph); raise them under ``limits:`` to lift them."""
+
+    max_length: float = 1000.0
+    max_widths: int = 400
+    max_piles: int = 100_000
 
 
 FIGURES = {"fig1": Fig1Settings, "fig2": Fig2Settings, "fig3": FigureStyle, "fig4": FigureStyle, "fig5": FigureStyle}
@@ -149,6 +160,7 @@ def resolve(config: dict[str, Any]) -> dict[str, Any]:
     out["discharge"] = _named("discharge", make_discharge, config.get("discharge"))
     out["statistics"] = _named("statistics", _settings, StatisticsSettings, config.get("statistics"))
     out["verification"] = _named("verification", _settings, VerificationSettings, config.get("verification"))
+    out["limits"] = _named("limits", _settings, Limits, config.get("limits"))
     figures = config.get("figures") or {}
     out["figures"] = {
         name: _named(f"figures.{name}", _settings, cls, figures.get(name)) for name, cls in FIGURES.items()
@@ -156,21 +168,110 @@ def resolve(config: dict[str, Any]) -> dict[str, Any]:
     return _plain(out)
 
 
+def numbers_from_text(value):
+    """Numbers spelt as text read as numbers, everywhere in a configuration.
+
+    ``snakemake --config lengths=[10]`` hands the workflow ``['10']``: the
+    items of a list or mapping given on the command line arrive as strings."""
+    if isinstance(value, dict):
+        return {k: numbers_from_text(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [numbers_from_text(v) for v in value]
+    if isinstance(value, str):
+        for kind in (int, float):
+            try:
+                return kind(value)
+            except ValueError:
+                pass
+    return value
+
+
+def _finite_number(key: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"config key '{key}': must be a finite number, got {value!r}")
+    return float(value)
+
+
 def check_config(config: dict[str, Any]) -> dict[str, Any]:
-    """Everything the schema cannot say; raises ValueError naming the key.  Returns the resolved configuration."""
-    resolved = resolve(config)
-    _named("widths", width_grid, config["widths"])
-    chunk = int(config["chunk_size"])
-    for length in config["lengths"]:
-        if not (math.isfinite(float(length)) and float(length) > 0):
+    """Everything the schema cannot say, before any job runs; raises ValueError
+    naming the key and what is admissible.  Returns the resolved configuration."""
+    limits = _named("limits", _settings, Limits, config.get("limits"))
+    lift = "raise it under 'limits:' in the configuration if you mean it"
+    # lengths: finite, positive, within the limit, one spelling each
+    lengths = [_finite_number("lengths", length) for length in config["lengths"]]
+    for length in lengths:
+        if length <= 0:
             raise ValueError(f"config key 'lengths': L must be > 0, got {length!r}")
+        if length > limits.max_length:
+            raise ValueError(
+                f"config key 'lengths': L = {length:g} is above limits.max_length = {limits.max_length:g} "
+                f"(a deposit grows as L^2 grains and L^3 time; the paper's largest is 125); {lift}"
+            )
+    spelt = [format_length(length) for length in lengths]
+    for name in set(spelt):
+        same = [length for length, s in zip(lengths, spelt) if s == name]
+        if len(same) > 1:
+            raise ValueError(
+                f"config key 'lengths': {same} would all be run as L{name} (lengths are named to 4 decimals); "
+                "give lengths that differ by at least 1e-4"
+            )
+    # widths: finite, counted before any grid is built
+    w = config["widths"]
+    lo, hi, step = (_finite_number(f"widths.{k}", w[k]) for k in ("min", "max", "step"))
+    if step <= 0 or hi < lo or lo < 0:
+        raise ValueError(f"config key 'widths': need 0 <= min <= max and step > 0, got {w!r}")
+    count = int(math.floor((hi - lo) / step + 1e-9)) + 1
+    if count > limits.max_widths:
+        raise ValueError(
+            f"config key 'widths': {count} widths from {lo:g} to {hi:g} in steps of {step:g} is above "
+            f"limits.max_widths = {limits.max_widths} (the paper's grid has 31); {lift}"
+        )
+    names = [format_width(x) for x in width_grid(w)]
+    if len(set(names)) != len(names):
+        raise ValueError("config key 'widths': the step is finer than 1e-4, widths would share a name")
+    # piles: whole chunks, within the limit
+    chunk = int(config["chunk_size"])
+    for length in lengths:
         n = _named("piles", piles_for, config, length)
         if n % chunk:
             raise ValueError(
                 f"config key 'piles': {n} piles for L = {length:g} is not a multiple of chunk_size = "
                 f"{chunk} (whole chunks keep existing piles unchanged when piles are added)"
             )
-    names = [format_width(w) for w in width_grid(config["widths"])]
-    if len(set(names)) != len(names):
-        raise ValueError("config key 'widths': the step is finer than 1e-4, widths would share a name")
+        if n > limits.max_piles:
+            raise ValueError(
+                f"config key 'piles': {n} piles for L = {length:g} is above limits.max_piles = "
+                f"{limits.max_piles} (the paper's largest count is 10 000); {lift}"
+            )
+    resolved = resolve(config)
+    # physics the workflow cannot run: no gravity to rain with, a step beyond the stability bound
+    params = make_params(resolved["params"])
+    if params.gravity <= 0:
+        raise ValueError("config key 'params.gravity': the workflow rains grains onto the floor; it must be > 0")
+    bound = params.stability_bound()
+    if params.time_step() >= bound:
+        raise ValueError(
+            f"config key 'params.dt': dt = {params.time_step():.6g} is at or beyond the stability bound "
+            f"{bound:.6g} of the stiffest mode for these params; choose dt < {bound:.6g}, or dt: null to "
+            f"take dt_safety (0 < dt_safety < 1) times the bound"
+        )
+    # figures: the L they show must be run, the pile must exist
+    for name in ("fig1", "fig2"):
+        wanted = resolved["figures"][name]["length"]
+        if wanted is not None and format_length(_finite_number(f"figures.{name}.length", wanted)) not in spelt:
+            raise ValueError(
+                f"config key 'figures.{name}.length': L = {wanted:g} is not among the lengths run {spelt}; "
+                "choose one of them, or null for the largest"
+            )
+    fig1 = resolved["figures"]["fig1"]
+    shown = fig1["length"] if fig1["length"] is not None else max(lengths)
+    available = piles_for(config, shown)
+    if fig1["pile"] >= available:
+        raise ValueError(
+            f"config key 'figures.fig1.pile': pile {fig1['pile']} does not exist at L = {shown:g}, which has "
+            f"{available} piles (0 .. {available - 1})"
+        )
+    for x in fig1["widths"]:
+        if _finite_number("figures.fig1.widths", x) < 0:
+            raise ValueError(f"config key 'figures.fig1.widths': widths must be >= 0, got {x!r}")
     return resolved

@@ -1,9 +1,10 @@
 """``python -m pilesim.cost``: predicted core-hours, wall time on P cores and data
 volume of any configuration, calibrated on a finished run.
 
-Calibration: the per-pile deposition times (``results/L*/bank.parquet``), the
-per-discharge times (``results/L*/discharges.parquet``) and the job benchmark
-files (``benchmarks/``: whole-job wall time, peak memory) of a run.  Costs are
+Calibration: the per-pile deposition and per-discharge wall times (the timing
+tables in ``benchmarks/timing/``, kept apart from the scientific tables), the
+grains per pile (``results/L*/bank.parquet``) and the job benchmark files
+(``benchmarks/``: whole-job wall time, peak memory) of a run.  Costs are
 fitted as power laws in L (per width for discharges, interpolated between
 widths), the per-job overhead (interpreter start, kernel cache load, I/O) is
 the median of job wall time minus the work inside it.
@@ -57,13 +58,21 @@ def _benchmarks(directory: Path, pattern: str) -> pd.DataFrame:
 class Calibration:
     def __init__(self, results: Path, benchmarks: Path):
         self.results = results
-        self.banks = read_tables(sorted(results.glob("L*/bank.parquet")))
-        self.discharges = read_tables(sorted(results.glob("L*/discharges.parquet")))
-        if self.banks.empty or self.discharges.empty:
-            raise SystemExit(f"no finished run under {results} (need L*/bank.parquet and L*/discharges.parquet)")
-        per_l = self.banks.groupby("L")
-        self.deposit_per_pile, self.deposit_exponent = _power_law(per_l["wall_s"].mean().index, per_l["wall_s"].mean())
-        self.grains, self.grains_exponent = _power_law(per_l["N"].mean().index, per_l["N"].mean())
+        banks = sorted(results.glob("L*/bank.parquet"))
+        deposit_times = sorted((benchmarks / "timing" / "deposit").glob("*.parquet"))
+        discharge_times = sorted((benchmarks / "timing" / "discharge").glob("*.parquet"))
+        if not (banks and deposit_times and discharge_times):
+            raise SystemExit(
+                f"no finished run under {results} and {benchmarks} (need L*/bank.parquet and the timing tables "
+                "benchmarks/timing/deposit/*.parquet, benchmarks/timing/discharge/*.parquet)"
+            )
+        self.banks = read_tables(banks)
+        self.deposit_times = read_tables(deposit_times)
+        self.discharges = read_tables(discharge_times)  # one row per discharge: L, w, pile_id, steps, wall_s
+        per_l = self.deposit_times.groupby("L")["wall_s"].mean()
+        self.deposit_per_pile, self.deposit_exponent = _power_law(per_l.index, per_l)
+        n_per_l = self.banks.groupby("L")["N"].mean()
+        self.grains, self.grains_exponent = _power_law(n_per_l.index, n_per_l)
         self.discharge_fits = {}
         for w, g in self.discharges.groupby("w"):
             m = g.groupby("L")["wall_s"].mean()
@@ -88,7 +97,7 @@ class Calibration:
         for _, r in dep.iterrows():
             m = re.match(r"L([\d.]+)_chunk(\d+)\.tsv", r["file"])
             if m:
-                b = self.banks[self.banks["L"] == float(m.group(1))]
+                b = self.deposit_times[self.deposit_times["L"] == float(m.group(1))]
                 extra.append(r["s"] - b["wall_s"].mean() * self._chunk_piles(m.group(1), m.group(2)))
         for _, r in dis.iterrows():
             m = re.match(r"L([\d.]+)_w([\d.]+)_chunk(\d+)\.tsv", r["file"])

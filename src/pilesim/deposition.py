@@ -76,6 +76,13 @@ class DepositionProtocol:
         return protocol_from_dict(cls, values)
 
 
+def check_index(name: str, value) -> int:
+    """A seed or pile id: an integer >= 0 (1.5, True, None and -1 are refused, not rounded)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise ValueError(f"{name} must be an integer >= 0, got {value!r}")
+    return int(value)
+
+
 def pile_rng(seed: int, length: float, pile_id: int) -> np.random.Generator:
     """The random stream of pile ``pile_id`` at length L: a function of (seed, L, id) only."""
     return np.random.default_rng(np.random.SeedSequence([int(seed), int(round(length * 1000)), int(pile_id)]))
@@ -119,8 +126,14 @@ def deposit(
     """Rain a pile on a floor of length L and relax it to static equilibrium."""
     if isinstance(length, bool) or not isinstance(length, (int, float)) or not math.isfinite(length) or length <= 0:
         raise ValueError(f"L must be a finite number > 0, got {length!r}")
+    seed = check_index("seed", seed)
+    pile_id = check_index("pile_id", pile_id)
     params = params or Params()
     protocol = protocol or DepositionProtocol()
+    if params.gravity <= 0:
+        raise ValueError(
+            f"deposit needs gravity > 0 to rain grains onto the floor, got Params.gravity = {params.gravity!r}"
+        )
     wall0 = time.perf_counter()
     rng = pile_rng(seed, length, pile_id)
     g = params.gravity
@@ -189,7 +202,6 @@ def deposit(
         "steps": int(sim.steps_done),
         "time": float(sim.time),
         "dt": float(sim.dt),
-        "wall_s": time.perf_counter() - wall0,
         "equilibrium": bool(reached),
         "equilibrium_figures": figures,
         "left_over_sides": sim.left_over_sides,
@@ -197,7 +209,9 @@ def deposit(
         "free_fall_steps_skipped": float(skipped[0]),
         "grain_steps": sim.grain_steps,
     }
-    return Pile.from_simulation(sim, meta)
+    pile = Pile.from_simulation(sim, meta)
+    pile.timing["wall_s"] = time.perf_counter() - wall0
+    return pile
 
 
 def _stationary(counts: list[int], protocol: DepositionProtocol) -> bool:

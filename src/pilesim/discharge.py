@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -55,7 +56,8 @@ class DischargeResult:
     of the highest grain crossing the line x = 0 (0 if none);
     ``stopped_by``: 'equilibrium' or 'cap'; ``arch``: pile grain indices of
     the blocking arch (left to right) or None; ``grains``: the final grains
-    (``grain`` is the index in the bank pile)."""
+    (``grain`` is the index in the bank pile); ``wall_s``: its wall time (not
+    part of :meth:`row`)."""
 
     length: float
     hole_width: float
@@ -89,6 +91,16 @@ class DischargeResult:
             "steps": self.steps,
             "duration": self.duration,
             "stopped_by": self.stopped_by,
+        }
+
+    def timing_row(self) -> dict:
+        """What this realisation cost: kept apart from :meth:`row`, so that the
+        scientific tables are the same bytes on every run."""
+        return {
+            "pile_id": self.pile_id,
+            "L": self.length,
+            "w": self.hole_width,
+            "steps": self.steps,
             "wall_s": self.wall_s,
         }
 
@@ -109,15 +121,32 @@ def _check_width(w) -> float:
 
 
 def discharge(
-    pile: Pile, w: float, params: Params | None = None, protocol: DischargeProtocol | None = None
+    pile: Pile,
+    w: float,
+    params: Params | None = None,
+    protocol: DischargeProtocol | None = None,
+    *,
+    on_check: Callable | None = None,
 ) -> DischargeResult:
-    """Open a hole of width ``w`` at x = 0 under a fresh copy of ``pile`` and run to equilibrium."""
+    """Open a hole of width ``w`` at x = 0 under a fresh copy of ``pile`` and run to equilibrium.
+
+    ``on_check(sim, floor)`` is called at the start and at every equilibrium check (frames for
+    a movie); without it nothing is recorded and nothing costs more."""
+    if not isinstance(pile, Pile):
+        raise TypeError(f"pile must be a pilesim.Pile (from deposit or a bank file), got {type(pile).__name__}")
     w = _check_width(w)
     protocol = protocol or DischargeProtocol()
     wall0 = time.perf_counter()
     floor = Floor(pile.length, hole_width=w)
     sim = restore(pile, params, floor, name=f"discharge L={pile.length:g} pile={pile.pile_id} w={w:g}")
-    reached, _ = relax(sim, protocol.equilibrium)
+    hook = None
+    if on_check is not None:
+        on_check(sim, floor)
+
+        def hook(s):
+            on_check(s, floor)
+
+    reached, _ = relax(sim, protocol.equilibrium, hook)
     pos = sim.positions
     d = sim.diameters
     ids = sim.ids

@@ -93,12 +93,18 @@ def is_static(figures: dict[str, float], criteria: EquilibriumCriteria) -> bool:
     )
 
 
-def relax(sim, criteria: EquilibriumCriteria) -> tuple[bool, dict[str, float]]:
-    """Run until static equilibrium or ``criteria.max_time``; returns (reached, figures)."""
+def relax(sim, criteria: EquilibriumCriteria, on_check=None) -> tuple[bool, dict[str, float]]:
+    """Run until static equilibrium or ``criteria.max_time``; returns (reached, figures).
+
+    ``on_check(sim)``, if given, is called at every check (every
+    ``criteria.check_interval``): the hook a recorder of frames uses; the run
+    itself is the same with or without it."""
     passed = 0
 
     def settled(s) -> bool:
         nonlocal passed
+        if on_check is not None:
+            on_check(s)
         passed = passed + 1 if is_static(equilibrium_figures(s), criteria) else 0
         return passed >= criteria.confirmations
 
@@ -106,3 +112,26 @@ def relax(sim, criteria: EquilibriumCriteria) -> tuple[bool, dict[str, float]]:
         return True, equilibrium_figures(sim)
     reached = sim.run_until(settled, criteria.check_interval, criteria.max_time)
     return reached, equilibrium_figures(sim)
+
+
+def at_rest_near_centre(sim, half_width: float, criteria: EquilibriumCriteria) -> bool:
+    """Whether the grains within ``half_width`` of the line x = 0 are at rest: each one's net force
+    below ``force_tolerance`` and its kinetic energy below ``kinetic_tolerance`` (per grain, not on
+    average). The rest of the heap may still creep. No grain may be below the floor (in the hole)."""
+    n = sim.n
+    if n == 0:
+        return True
+    pos = sim.positions
+    near = np.abs(pos[:, 0]) < half_width
+    if np.any(pos[:, 1] < 0.0):
+        return False
+    if not near.any():
+        return True
+    f = sim.forces[near]
+    v = sim.velocities[near]
+    m, d, om = sim.masses[near], sim.diameters[near], sim.spins[near]
+    kinetic = 0.5 * m * np.sum(v * v, axis=1) + 0.5 * (m * d * d / 8.0) * om * om
+    return bool(
+        np.sqrt(np.max(np.sum(f * f, axis=1))) <= criteria.force_tolerance
+        and np.max(kinetic) <= criteria.kinetic_tolerance
+    )

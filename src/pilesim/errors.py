@@ -9,3 +9,8 @@ class StabilityError(RuntimeError):
 
 class PileFileError(ValueError):
     """A pile or bank file that is damaged or was not written by pilesim."""
+
+
+class DamagedFileError(PileFileError):
+    """A table whose bytes no longer match the checksum written with it.  The
+    message names the file and says to delete it and rerun."""

@@ -6,10 +6,18 @@ all (a temporary file beside it is moved into place).  Parquet tables are the
 currency between workflow rules.  A bank file holds many piles, one row per
 pile with list columns (an exact float64 round trip), and carries a format tag
 in its schema metadata so that a foreign file is recognised.
+
+Every parquet file pilesim writes is sealed: the SHA-256 of its bytes is
+stored in its own footer (key ``pilesim.sha256``, computed with that value
+zeroed), and every read checks it first.  A change to any byte -- data, page
+header, footer, the digest itself -- is refused with :class:`DamagedFileError`
+before anything is parsed, so damaged data is never read as data.
 """
 
 from __future__ import annotations
 
+import hashlib
+import io as _bytes_io
 import json
 import os
 import tempfile
@@ -23,7 +31,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .errors import PileFileError
+from .errors import DamagedFileError, PileFileError
 from .pile import Pile
 
 PathLike = str | os.PathLike
@@ -64,14 +72,15 @@ def _umask() -> int:
     return mask
 
 
-def atomic_write(path: PathLike, write: Callable[[str], Any]) -> None:
+def atomic_write(path: PathLike, write: Callable[[str], Any], suffix: str = ".tmp") -> None:
     """Call ``write(tmp_path)``, then move the result into place: no half-written outputs.
 
     The file gets the permissions a plain ``open(path, "w")`` would give
     (0666 less the umask), not the 0600 of a temporary file."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    # ``suffix``: for writers that choose the format by the file name (Pillow, ffmpeg)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
     os.close(fd)
     try:
         write(tmp)
@@ -101,13 +110,64 @@ def write_csv(df: pd.DataFrame, path: PathLike) -> None:
     atomic_write(path, lambda tmp: df.to_csv(tmp, index=False, float_format="%.6g"))
 
 
+# ---------------------------------------------------------------------- sealed parquet
+CHECKSUM_KEY = b"pilesim.sha256"
+_UNSEALED = b"0" * 64
+
+
+def _digest_at(data: bytes) -> int:
+    """Offset of the 64 hex digits stored under CHECKSUM_KEY (-1: none).
+
+    In the footer's Thrift compact encoding the key is followed by the value's
+    field header and its length (one byte each for a 64-byte value)."""
+    k = data.rfind(CHECKSUM_KEY)
+    return -1 if k < 0 else k + len(CHECKSUM_KEY) + 2
+
+
+def _digest(data: bytes, at: int) -> bytes:
+    return hashlib.sha256(data[:at] + _UNSEALED + data[at + 64 :]).hexdigest().encode()
+
+
+def sealed_parquet(table: pa.Table) -> bytes:
+    """The parquet bytes of ``table`` (zstd) with their own checksum in the footer."""
+    sink = pa.BufferOutputStream()
+    with pq.ParquetWriter(sink, table.schema, compression="zstd") as writer:
+        writer.write_table(table)
+        writer.add_key_value_metadata({CHECKSUM_KEY: _UNSEALED})
+    data = sink.getvalue().to_pybytes()
+    at = _digest_at(data)
+    if at < 0 or data[at : at + 64] != _UNSEALED:  # the encoding assumed by _digest_at
+        raise RuntimeError("pilesim could not place the checksum in the parquet footer")
+    return data[:at] + _digest(data, at) + data[at + 64 :]
+
+
+def verified_bytes(path: PathLike) -> bytes:
+    """The bytes of a sealed parquet file, after checking them against their checksum."""
+    data = Path(path).read_bytes()
+    at = _digest_at(data)
+    if at < 0 or at + 64 > len(data):
+        why = "no pilesim checksum: damaged, or not a pilesim file"
+    elif data[at : at + 64] != _digest(data, at):
+        why = "its bytes do not match the checksum written with it"
+    else:
+        return data
+    raise DamagedFileError(f"{path}: {why}. Delete it and rerun the workflow, which rebuilds it.")
+
+
+def _write_sealed(table: pa.Table, path: PathLike) -> None:
+    data = sealed_parquet(table)
+    atomic_write(path, lambda tmp: Path(tmp).write_bytes(data))
+
+
 # ---------------------------------------------------------------------- tables
 def write_table(df: pd.DataFrame, path: PathLike) -> None:
-    atomic_write(path, lambda tmp: df.to_parquet(tmp, index=False, compression="zstd"))
+    """A DataFrame as a sealed parquet table (index dropped)."""
+    _write_sealed(pa.Table.from_pandas(df, preserve_index=False), path)
 
 
 def read_table(path: PathLike) -> pd.DataFrame:
-    return pd.read_parquet(path)
+    """A table written by :func:`write_table`, checked against its checksum first."""
+    return pd.read_parquet(_bytes_io.BytesIO(verified_bytes(path)))
 
 
 def read_tables(paths: Iterable[PathLike]) -> pd.DataFrame:
@@ -153,16 +213,14 @@ def write_bank(piles: Iterable[Pile], path: PathLike) -> None:
     """A bank file: one row per pile."""
     rows = [_bank_row(p) for p in piles]
     columns = {name: [r[name] for r in rows] for name in _BANK_SCHEMA.names}
-    table = pa.Table.from_pydict(columns, schema=_BANK_SCHEMA)
-    atomic_write(path, lambda tmp: pq.write_table(table, tmp, compression="zstd"))
+    _write_sealed(pa.Table.from_pydict(columns, schema=_BANK_SCHEMA), path)
 
 
 def read_bank(path: PathLike) -> list[Pile]:
-    """Every pile of a bank file; PileFileError for a damaged or foreign file."""
+    """Every pile of a bank file; DamagedFileError for a damaged file, PileFileError for a foreign one."""
+    data = verified_bytes(path)
     try:
-        table = pq.read_table(path)
-    except FileNotFoundError:
-        raise
+        table = pq.read_table(pa.BufferReader(data))
     except Exception as exc:  # pyarrow raises several types for damaged files
         raise PileFileError(f"{path}: not a readable parquet file ({exc})") from exc
     metadata = table.schema.metadata or {}

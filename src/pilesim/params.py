@@ -58,8 +58,9 @@ class Params:
             raise ValueError(f"Params.clip_tensile must be true or false, got {self.clip_tensile!r}")
         if self.diameter_min > self.diameter_max:
             raise ValueError("Params.diameter_min must not exceed Params.diameter_max")
-        if not (0 < self.dt_safety <= 1) or not math.isfinite(self.dt_safety):
-            raise ValueError(f"Params.dt_safety must be in (0, 1], got {self.dt_safety!r}")
+        if not (0 < self.dt_safety < 1) or not math.isfinite(self.dt_safety):
+            # the engine refuses a step equal to the bound, so 1 is not admissible either
+            raise ValueError(f"Params.dt_safety must be in (0, 1), got {self.dt_safety!r}")
         if self.max_overlap >= 0.3:
             # the floor-spring window (core.floor.FLOOR_WINDOW) is sized for overlaps below 0.3 d
             raise ValueError(f"Params.max_overlap must be < 0.3, got {self.max_overlap!r}")

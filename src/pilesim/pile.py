@@ -22,6 +22,8 @@ class Pile:
     grains: pd.DataFrame
     contacts: pd.DataFrame
     meta: dict[str, Any] = field(default_factory=dict)
+    #: what preparing it cost (wall time): not written into the bank, whose bytes stay the same on every run
+    timing: dict[str, float] = field(default_factory=dict, compare=False)
 
     @property
     def n(self) -> int:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Sequence
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +33,19 @@ from .io import (
 log = logging.getLogger("pilesim")
 
 
+@contextmanager
+def logged(path: str | None):
+    """Log to the job's log file; an exception leaves its traceback there before it propagates
+    (on a cluster the log is the only place a failure can be read)."""
+    setup_logging(path)
+    try:
+        yield
+    except BaseException:
+        log.exception("the job failed")
+        logging.shutdown()
+        raise
+
+
 def setup_logging(path: str | None) -> None:
     handlers = [logging.FileHandler(path, mode="w")] if path else [logging.StreamHandler()]
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s", handlers=handlers, force=True)
@@ -45,16 +59,29 @@ def compile_kernels(out: str) -> None:
     t0 = time.perf_counter()
     pile = deposit(3.0, seed=0, protocol=make_deposition({"min_layers": 2, "max_layers": 3}))
     discharge(pile, 1.0)
-    write_json({"kernel_hash": kernel_hash(), "compile_s": time.perf_counter() - t0}, out)
+    log.info("kernels %s compiled or loaded in %.1f s", kernel_hash(), time.perf_counter() - t0)
+    write_json({"kernel_hash": kernel_hash()}, out)
 
 
-def deposit_chunk(length: float, seed: int, pile_ids: Sequence[int], physics: dict, protocol: dict, out: str) -> None:
+def deposit_chunk(
+    length: float, seed: int, pile_ids: Sequence[int], physics: dict, protocol: dict, out: str, timing_out: str
+) -> None:
+    """Bank piles ``pile_ids`` at L; their wall times go to ``timing_out``, apart from the bank."""
     params, proto = make_params(physics), make_deposition(protocol)
-    piles = []
+    piles, timing = [], []
     for done, k in enumerate(pile_ids, start=1):
         pile = deposit(length, seed, params, proto, pile_id=int(k))
         piles.append(pile)
         m = pile.meta
+        timing.append(
+            {
+                "L": float(length),
+                "pile_id": int(k),
+                "steps": m["steps"],
+                "grain_steps": m["grain_steps"],
+                "wall_s": pile.timing["wall_s"],
+            }
+        )
         log.info(
             "L=%g pile %d: N=%d, %d layers, %d steps, %.1f s -- piles done %d/%d",
             length,
@@ -62,15 +89,16 @@ def deposit_chunk(length: float, seed: int, pile_ids: Sequence[int], physics: di
             pile.n,
             m["layers"],
             m["steps"],
-            m["wall_s"],
+            pile.timing["wall_s"],
             done,
             len(pile_ids),
         )
     write_bank(piles, out)
+    write_table(pd.DataFrame(timing), timing_out)
 
 
 def bank_table(banks: Sequence[str], out: str) -> None:
-    """One row per bank pile: N and the cost of its deposition."""
+    """One row per bank pile: N and the work of its deposition (steps; wall times are in the timing tables)."""
     rows = []
     for path in banks:
         for p in read_bank(path):
@@ -83,7 +111,6 @@ def bank_table(banks: Sequence[str], out: str) -> None:
                     "layers": m["layers"],
                     "steps": m["steps"],
                     "simulated_time": m["time"],
-                    "wall_s": m["wall_s"],
                     "equilibrium": m["equilibrium"],
                     "side_losses": m["left_over_sides"],
                 }
@@ -91,13 +118,15 @@ def bank_table(banks: Sequence[str], out: str) -> None:
     write_table(pd.DataFrame(rows), out)
 
 
-def discharge_chunk(bank: str, w: float, physics: dict, protocol: dict, out: str) -> None:
+def discharge_chunk(bank: str, w: float, physics: dict, protocol: dict, out: str, timing_out: str) -> None:
+    """One discharge per bank pile at width w; their wall times go to ``timing_out``, apart from the results."""
     params, proto = make_params(physics), make_discharge(protocol)
     piles = read_bank(bank)
-    rows = []
+    rows, timing = [], []
     for done, pile in enumerate(piles, start=1):
         r = discharge(pile, w, params, proto)
         rows.append(r.row())
+        timing.append(r.timing_row())
         log.info(
             "L=%g w=%g pile %d: s=%d, h/L=%.4f, %s after %d steps -- piles done %d/%d",
             pile.length,
@@ -113,12 +142,44 @@ def discharge_chunk(bank: str, w: float, physics: dict, protocol: dict, out: str
         if r.stopped_by != "equilibrium":
             log.warning("L=%g w=%g pile %d stopped by the time cap", pile.length, w, pile.pile_id)
     write_table(pd.DataFrame(rows), out)
+    write_table(pd.DataFrame(timing), timing_out)
 
 
-def discharge_snapshot(bank: str, pile_id: int, w: float, physics: dict, protocol: dict, out: str) -> None:
-    """A discharge whose final grains and arch are kept (Fig. 1)."""
+def contact_segments(frame) -> pd.DataFrame:
+    """The open contacts of a frame as segments between the centres (floor: to the floor disk),
+    with their normal and tangential forces: what a force-chain drawing needs."""
+    c = frame.contacts
+    i, j, k = c["pair_i"], c["pair_j"], c["floor_i"]
+    site_x = -0.5 * frame.length + frame.floor_d * np.asarray(c["floor_site"])
+    return pd.DataFrame(
+        {
+            "x0": np.concatenate([frame.x[i], frame.x[k]]),
+            "y0": np.concatenate([frame.y[i], frame.y[k]]),
+            "x1": np.concatenate([frame.x[j], site_x]),
+            "y1": np.concatenate([frame.y[j], np.zeros(k.size)]),
+            "fn": np.concatenate([c["pair_fn"], c["floor_fn"]]),
+            "ft": np.concatenate([c["pair_ft"], c["floor_ft"]]),
+            "floor": np.concatenate([np.zeros(i.size, bool), np.ones(k.size, bool)]),
+        }
+    )
+
+
+def discharge_snapshot(
+    bank: str, pile_id: int, w: float, physics: dict, protocol: dict, out: str, contacts_out: str
+) -> None:
+    """A discharge whose final grains and arch are kept (Fig. 1), and its contact forces (force chains)."""
+    from .export import frame_of
+
     pile = read_pile(bank, pile_id=pile_id)
-    r = discharge(pile, w, make_params(physics), make_discharge({**protocol, "detect_arch": True}))
+    final = {}
+    r = discharge(
+        pile,
+        w,
+        make_params(physics),
+        make_discharge({**protocol, "detect_arch": True}),
+        on_check=lambda sim, floor: final.update(sim=sim, floor=floor),  # the same scene, to its end
+    )
+    write_table(contact_segments(frame_of(final["sim"], final["floor"], with_arch=False)), contacts_out)
     g = r.grains.copy()
     g["in_arch"] = g["grain"].isin(r.arch if r.arch is not None else [])
     g.attrs = {}
@@ -251,7 +312,6 @@ def summary(bank_tables: Sequence[str], peak_table: str, critical_json: str, out
                 "piles": len(g),
                 "N_mean": g["N"].mean(),
                 "N_sd": g["N"].std(ddof=1) if len(g) > 1 else 0.0,
-                "deposition_wall_s_mean": g["wall_s"].mean(),
                 "piles_not_at_equilibrium": int((~g["equilibrium"]).sum()),
                 "w_c": None if pk is None else pk["w_c"],
                 "w_c_lo": None if pk is None else pk["w_c_lo"],
@@ -311,12 +371,23 @@ def verification_statistical_accuracy(length: float, piles: int, widths: Sequenc
 
 
 def verification_critical_width_vs_piles(
-    discharges: Sequence[str], banks: Sequence[str], model: str, window: float | None, seed: int, out: str
+    discharges: Sequence[str],
+    deposit_times: Sequence[str],
+    discharge_times: Sequence[str],
+    model: str,
+    window: float | None,
+    seed: int,
+    out: str,
 ) -> None:
     from .verification import critical_width_vs_piles
 
     table = critical_width_vs_piles(
-        read_tables(discharges), read_tables(banks), model=model, window=window, seed=int(seed)
+        read_tables(discharges),
+        read_tables(deposit_times),
+        read_tables(discharge_times),
+        model=model,
+        window=window,
+        seed=int(seed),
     )
     _verification_table("critical_width_vs_piles", table, out)
 
@@ -373,6 +444,20 @@ def fig1(bank: str, pile_id: int, snapshot_tables: Sequence[str], outputs: Seque
     figures.fig1(pile, snapshots, outputs, style)
 
 
+def fig1_forces(
+    bank: str, pile_id: int, contact_tables: Sequence[str], widths: Sequence[float], outputs: Sequence[str], style: dict
+) -> None:
+    """Force chains of Fig. 1's piles: the bank pile at rest, then after each discharge."""
+    from .export import pile_frame
+    from .plots import figures
+
+    pile = read_pile(bank, pile_id=pile_id)
+    panels = [(f"(a) L = {pile.length:g}, before discharge", contact_segments(pile_frame(pile)), 0.0)]
+    for k, (path, w) in enumerate(zip(contact_tables, widths)):
+        panels.append((f"({chr(98 + k)}) after the discharge at w = {w:g}", read_table(path), float(w)))
+    figures.force_chains(pile.length, panels, outputs, style)
+
+
 def fig2(cdf_table: str, length: float, widths: Sequence[float] | None, outputs: Sequence[str], style: dict) -> None:
     from .plots import figures
 
@@ -402,3 +487,23 @@ def config_used(resolved: dict, out: str) -> None:
     import yaml
 
     write_text(yaml.safe_dump(dict(resolved), sort_keys=True), out)
+
+
+def movie(bank: str, pile_id: int, w: float, physics: dict, protocol: dict, out: str) -> None:
+    """The frames of one discharge drawn as a movie (frames are recorded here only)."""
+    from .export import discharge_frames
+    from .plots.movie import movie as draw
+
+    pile = read_pile(bank, pile_id=pile_id)
+    frames, r = discharge_frames(pile, w, make_params(physics), make_discharge(protocol))
+    drawn = draw(frames, out)
+    log.info(
+        "L=%g w=%g pile %d: %d frames recorded, %d drawn; s=%d, arch: %s",
+        pile.length,
+        w,
+        pile_id,
+        len(frames),
+        drawn,
+        r.avalanche_size,
+        frames[-1].arch is not None,
+    )

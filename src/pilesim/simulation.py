@@ -29,6 +29,10 @@ from .params import Floor, Params
 
 _CELLS = 16384  # cell-list buffer; a box needing more cells uses larger ones (still correct)
 _FIXED_MASS = 1e100  # a fixed grain damps like a wall (m_eff -> m_i); 1e300 would overflow products
+#: A grain given a velocity may move at most this fraction of its radius in one step.  Faster,
+#: it could pass through a neighbour between two force evaluations; a grain falling from
+#: y = 1000 at the default step moves 0.1 of its radius per step.
+MAX_STEP_FRACTION = 0.25
 
 
 class Simulation:
@@ -75,6 +79,7 @@ class Simulation:
                 f"scene {name!r}: dt = {self.dt:.6g} is beyond the stability bound "
                 f"{self.stability_bound:.6g} of the stiffest mode ({self._describe()})"
             )
+        self._check_speeds(vel, dia)
         self._law = ContactLaw(
             kn=float(p.kn),
             kt=float(p.kt),
@@ -128,6 +133,22 @@ class Simulation:
         if np.any(dia <= 0):
             raise ValueError("diameters must be > 0")
         return pos, dia, vel, spin
+
+    def _check_speeds(self, vel, dia) -> None:
+        """Refuse velocities that would carry a grain more than MAX_STEP_FRACTION of its radius in one step."""
+        if not len(dia):
+            return
+        travel = np.hypot(vel[:, 0], vel[:, 1]) * self.dt
+        limit = MAX_STEP_FRACTION * 0.5 * dia
+        bad = np.nonzero(travel > limit)[0]
+        if bad.size:
+            i = int(bad[np.argmax(travel[bad] / limit[bad])])
+            raise StabilityError(
+                f"scene {self.name!r}: a grain given speed {travel[i] / self.dt:.4g} would move {travel[i]:.3g} "
+                f"in one step, more than {MAX_STEP_FRACTION:g} of its radius {0.5 * dia[i]:.3g} (speed limit "
+                f"{limit[i] / self.dt:.4g} at dt = {self.dt:.4g}); it could pass through a neighbour "
+                f"({self._describe()})"
+            )
 
     @staticmethod
     def _new_verlet(cap: int, width: int, skin: float, cell_head=None) -> VerletList:
@@ -219,6 +240,7 @@ class Simulation:
         k = pos.shape[0]
         if k and float(np.min(self.params.mass(dia))) < self.params.mass(self.params.diameter_min) * (1 - 1e-12):
             raise ValueError("added grains are lighter than Params.diameter_min allows for the time step")
+        self._check_speeds(vel, dia)
         first = self._next_id
         self._insert(pos, dia, vel, spin)
         return np.arange(first, first + k)
@@ -231,6 +253,7 @@ class Simulation:
             v = np.asarray(velocities, dtype=np.float64).reshape(n, 2)
             if not np.all(np.isfinite(v)):
                 raise ValueError("velocities must be finite")
+            self._check_speeds(v, g.d[:n])
             g.vx[:n], g.vy[:n] = v[:, 0], v[:, 1]
         if spins is not None:
             w = np.asarray(spins, dtype=np.float64).reshape(n)
@@ -478,6 +501,32 @@ class Simulation:
         """The (i, j) pairs of the Verlet list, current indices, i < j."""
         v = self._verlet
         return {(i, int(v.nbr[i, s])) for i in range(self.n) for s in range(int(v.count[i]))}
+
+    def contact_forces(self) -> dict[str, np.ndarray]:
+        """The open contacts of :meth:`contacts` with their forces on i (pairs) or on the grain
+        (floor): normal ``*_fn`` = k_n delta - gamma v_n at the current velocities (positive:
+        repulsive) and tangential ``*_ft`` (the stored spring), for drawing force chains."""
+        c = self.contacts()
+        g, law, p = self._grains, self._law, self.params
+        i, j = c["pair_i"], c["pair_j"].astype(np.int64)
+        dx, dy = g.x[i] - g.x[j], g.y[i] - g.y[j]
+        r = np.hypot(dx, dy)
+        nx, ny = dx / r, dy / r
+        m_eff = g.m[i] * g.m[j] / (g.m[i] + g.m[j])
+        v_n = (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny
+        fn = p.kn * (0.5 * (g.d[i] + g.d[j]) - r) - law.gamma_coef * np.sqrt(m_eff) * v_n
+        k = c["floor_i"]
+        if k.size:
+            site_x = self.floor.site_x()[c["floor_site"]]
+            fdx, fdy = g.x[k] - site_x, g.y[k]
+            fr = np.hypot(fdx, fdy)
+            fv_n = (g.vx[k] * fdx + g.vy[k] * fdy) / fr
+            ffn = p.kn * (0.5 * g.d[k] + 0.5 * self.floor.grain_diameter - fr) - law.gamma_coef * np.sqrt(g.m[k]) * fv_n
+        else:
+            ffn = np.zeros(0)
+        if p.clip_tensile:
+            fn, ffn = np.maximum(fn, 0.0), np.maximum(ffn, 0.0)
+        return {**c, "pair_fn": fn, "pair_ft": c["pair_spring"], "floor_fn": ffn, "floor_ft": c["floor_spring"]}
 
     def contacts(self) -> dict[str, np.ndarray]:
         """Open contacts and their springs: pairs (current indices i < j) and floor (grain, lattice site)."""

@@ -126,30 +126,12 @@ python3 - "$WORK/local" "$WORK/slurm" <<'PY'
 import sys
 from pathlib import Path
 
-import pandas as pd
-
-from pilesim.io import read_bank
-
 local, slurm = map(Path, sys.argv[1:])
-checked = 0
-for path in sorted(local.glob("results/L*/piles/chunk*.parquet")):
-    a, b = read_bank(path), read_bank(slurm / path.relative_to(local))
-    assert len(a) == len(b)
-    for p, q in zip(a, b):
-        assert p.grains.equals(q.grains) and p.contacts.equals(q.contacts), path
-    checked += 1
-for path in sorted(local.glob("results/L*/discharges.parquet")):
-    a = pd.read_parquet(path).drop(columns="wall_s")
-    b = pd.read_parquet(slurm / path.relative_to(local)).drop(columns="wall_s")
-    pd.testing.assert_frame_equal(a, b)
-    checked += 1
-a = pd.read_csv(local / "results/summary.csv").drop(columns="deposition_wall_s_mean")  # a wall time
-b = pd.read_csv(slurm / "results/summary.csv").drop(columns="deposition_wall_s_mean")
-pd.testing.assert_frame_equal(a, b)
-checked += 1
-for name in ("results/statistics/critical_width.json", "results/statistics/peaks.parquet", "figures/fig4.pdf"):
-    assert (local / name).read_bytes() == (slurm / name).read_bytes(), name
-    checked += 1
-print(f"[slurm-test] identical to the local run: {checked} files compared")
+# wall times live in benchmarks/, so every file of results/ and figures/ must be the same bytes
+files = sorted(p.relative_to(local) for d in ("results", "figures") for p in (local / d).rglob("*") if p.is_file())
+assert len(files) > 40, files
+different = [str(f) for f in files if (local / f).read_bytes() != (slurm / f).read_bytes()]
+assert not different, different
+print(f"[slurm-test] identical to the local run: {len(files)} files compared byte for byte")
 PY
 say "OK"

@@ -11,8 +11,10 @@ from pilesim.config import (
     width_grid,
 )
 
-# what the schema cannot say, before any job runs; the resolved whole
+# what the schema cannot say, before any job runs; then the configuration is the
+# resolved whole (every default filled in), which is also what reports show
 RESOLVED = check_config(config)
+config.update(RESOLVED)
 
 LENGTHS = [format_length(length) for length in RESOLVED["lengths"]]
 WIDTHS = [format_width(w) for w in width_grid(RESOLVED["widths"])]
@@ -22,10 +24,11 @@ DISCHARGE = RESOLVED["discharge"]
 STATS = RESOLVED["statistics"]
 FIGS = RESOLVED["figures"]
 VERIFY = RESOLVED["verification"]
-ENV = "../envs/pilesim.yaml"
 KERNELS = "results/kernels.json"
 KERNEL_HASH = kernel_hash()
-FIGURES = expand("figures/fig{n}.{ext}", n=[1, 2, 3, 4, 5], ext=["pdf", "png"])
+FIGURES = expand(
+    "figures/fig{n}.{ext}", n=["1", "1_forces", "2", "3", "4", "5"], ext=["pdf", "png"]
+)
 
 
 wildcard_constraints:
@@ -59,12 +62,26 @@ def discharge_chunks(wildcards):
     )
 
 
+def timing_tables(stage):
+    """The wall-time tables of every deposition or discharge job (benchmarks/timing/)."""
+    if stage == "deposit":
+        return [
+            f"benchmarks/timing/deposit/L{L}_chunk{k}.parquet"
+            for L in LENGTHS
+            for k in chunk_ids(L)
+        ]
+    return [
+        f"benchmarks/timing/discharge/L{L}_w{w}_chunk{k}.parquet"
+        for L in LENGTHS
+        for w in WIDTHS
+        for k in chunk_ids(L)
+    ]
+
+
 def figure_length(key):
-    """The L a figure shows: its configured one if it is run, else the largest L."""
+    """The L a figure shows: its configured one (check_config made sure it is run), else the largest."""
     wanted = FIGS[key]["length"]
-    if format_length(wanted) in LENGTHS:
-        return format_length(wanted)
-    return max(LENGTHS, key=float)
+    return max(LENGTHS, key=float) if wanted is None else format_length(wanted)
 
 
 def fig1_widths():

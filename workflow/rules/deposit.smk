@@ -8,8 +8,6 @@ rule deposit_compile_kernels:
         "logs/deposit_compile_kernels.log",
     benchmark:
         "benchmarks/deposit_compile_kernels.tsv"
-    conda:
-        ENV
     params:
         # an edit to any kernel changes the hash: the physics downstream reruns
         kernel_hash=KERNEL_HASH,
@@ -21,14 +19,14 @@ rule deposit_chunk:
     input:
         kernels=KERNELS,
     output:
-        "results/L{L}/piles/chunk{k}.parquet",
+        bank="results/L{L}/piles/chunk{k}.parquet",
+        # wall times, apart from the bank: the bank's bytes are the same on every run
+        timing="benchmarks/timing/deposit/L{L}_chunk{k}.parquet",
     log:
         "logs/deposit/L{L}_chunk{k}.log",
     benchmark:
         "benchmarks/deposit/L{L}_chunk{k}.tsv"
     priority: 10  # deposit first: discharges then keep both cores busy to the end
-    conda:
-        ENV
     params:
         length=lambda wc: float(wc.L),
         pile_ids=lambda wc: piles_of_chunk(wc.L, wc.k),
@@ -48,7 +46,5 @@ rule deposit_bank_table:
         "logs/deposit/L{L}_bank_table.log",
     benchmark:
         "benchmarks/deposit/L{L}_bank_table.tsv"
-    conda:
-        ENV
     script:
         "../scripts/bank_table.py"

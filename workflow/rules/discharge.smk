@@ -6,13 +6,13 @@ rule discharge_chunk:
         kernels=KERNELS,
         bank="results/L{L}/piles/chunk{k}.parquet",
     output:
-        "results/L{L}/discharge/w{w}/chunk{k}.parquet",
+        table="results/L{L}/discharge/w{w}/chunk{k}.parquet",
+        # wall times, apart from the results: those are the same bytes on every run
+        timing="benchmarks/timing/discharge/L{L}_w{w}_chunk{k}.parquet",
     log:
         "logs/discharge/L{L}_w{w}_chunk{k}.log",
     benchmark:
         "benchmarks/discharge/L{L}_w{w}_chunk{k}.tsv"
-    conda:
-        ENV
     params:
         w=lambda wc: float(wc.w),
         physics=PHYSICS,
@@ -30,8 +30,6 @@ rule discharge_table:
         "logs/discharge/L{L}_table.log",
     benchmark:
         "benchmarks/discharge/L{L}_table.tsv"
-    conda:
-        ENV
     script:
         "../scripts/concat_tables.py"
 
@@ -41,13 +39,12 @@ rule discharge_snapshot:
         kernels=KERNELS,
         bank=lambda wc: bank_chunk_of_pile(wc.L, FIGS["fig1"]["pile"]),
     output:
-        "results/L{L}/snapshots/w{w}.parquet",
+        grains="results/L{L}/snapshots/w{w}.parquet",
+        contacts="results/L{L}/snapshots/w{w}_contacts.parquet",
     log:
         "logs/discharge/L{L}_snapshot_w{w}.log",
     benchmark:
         "benchmarks/discharge/L{L}_snapshot_w{w}.tsv"
-    conda:
-        ENV
     params:
         pile_id=FIGS["fig1"]["pile"],
         w=lambda wc: float(wc.w),

@@ -17,13 +17,38 @@ rule figures_fig1:
         "logs/figures/fig1.log",
     benchmark:
         "benchmarks/figures/fig1.tsv"
-    conda:
-        ENV
     params:
         pile_id=FIGS["fig1"]["pile"],
         style=FIGS["fig1"]["style"],
     script:
         "../scripts/fig1.py"
+
+
+rule figures_fig1_forces:
+    input:
+        bank=lambda wc: bank_chunk_of_pile(figure_length("fig1"), FIGS["fig1"]["pile"]),
+        contacts=lambda wc: expand(
+            "results/L{L}/snapshots/w{w}_contacts.parquet",
+            L=figure_length("fig1"),
+            w=fig1_widths(),
+        ),
+    output:
+        pdf=report(
+            "figures/fig1_forces.pdf",
+            caption="../report/fig1_forces.rst",
+            category="Figures",
+        ),
+        png="figures/fig1_forces.png",
+    log:
+        "logs/figures/fig1_forces.log",
+    benchmark:
+        "benchmarks/figures/fig1_forces.tsv"
+    params:
+        pile_id=FIGS["fig1"]["pile"],
+        widths=[float(w) for w in fig1_widths()],
+        style=FIGS["fig1"]["style"],
+    script:
+        "../scripts/fig1_forces.py"
 
 
 rule figures_fig2:
@@ -36,8 +61,6 @@ rule figures_fig2:
         "logs/figures/fig2.log",
     benchmark:
         "benchmarks/figures/fig2.tsv"
-    conda:
-        ENV
     params:
         length=float(figure_length("fig2")),
         widths=FIGS["fig2"]["widths"],
@@ -56,8 +79,6 @@ rule figures_fig3:
         "logs/figures/fig3.log",
     benchmark:
         "benchmarks/figures/fig3.tsv"
-    conda:
-        ENV
     params:
         style=FIGS["fig3"]["style"],
     script:
@@ -75,8 +96,6 @@ rule figures_fig4:
         "logs/figures/fig4.log",
     benchmark:
         "benchmarks/figures/fig4.tsv"
-    conda:
-        ENV
     params:
         style=FIGS["fig4"]["style"],
     script:
@@ -94,8 +113,6 @@ rule figures_fig5:
         "logs/figures/fig5.log",
     benchmark:
         "benchmarks/figures/fig5.tsv"
-    conda:
-        ENV
     params:
         style=FIGS["fig5"]["style"],
     script:

@@ -12,8 +12,6 @@ rule report_config:
         "logs/report_config.log",
     benchmark:
         "benchmarks/report_config.tsv"
-    conda:
-        ENV
     params:
         config=RESOLVED,
     script:

@@ -11,8 +11,6 @@ rule statistics_cdf:
         "logs/statistics/cdf.log",
     benchmark:
         "benchmarks/statistics/cdf.tsv"
-    conda:
-        ENV
     script:
         "../scripts/cdf.py"
 
@@ -27,8 +25,6 @@ rule statistics_heights:
         "logs/statistics/heights.log",
     benchmark:
         "benchmarks/statistics/heights.tsv"
-    conda:
-        ENV
     params:
         replicates=STATS["bootstrap"],
         confidence=STATS["confidence"],
@@ -48,8 +44,6 @@ rule statistics_peaks:
         "logs/statistics/peaks.log",
     benchmark:
         "benchmarks/statistics/peaks.tsv"
-    conda:
-        ENV
     params:
         model=STATS["peak"],
         window=STATS["peak_window"],
@@ -68,8 +62,6 @@ rule statistics_critical_width:
         "logs/statistics/critical_width.log",
     benchmark:
         "benchmarks/statistics/critical_width.tsv"
-    conda:
-        ENV
     params:
         confidence=STATS["confidence"],
     script:
@@ -90,7 +82,5 @@ rule statistics_summary:
         "logs/statistics/summary.log",
     benchmark:
         "benchmarks/statistics/summary.tsv"
-    conda:
-        ENV
     script:
         "../scripts/summary.py"

@@ -11,8 +11,6 @@ rule verification_work_precision:
         "logs/verification/work_precision.log",
     benchmark:
         "benchmarks/verification/work_precision.tsv"
-    conda:
-        ENV
     script:
         "../scripts/verification_work_precision.py"
 
@@ -26,8 +24,6 @@ rule verification_statistical_accuracy:
         "logs/verification/statistical_accuracy.log",
     benchmark:
         "benchmarks/verification/statistical_accuracy.tsv"
-    conda:
-        ENV
     params:
         length=VERIFY["length"],
         piles=VERIFY["piles"],
@@ -40,7 +36,8 @@ rule verification_statistical_accuracy:
 rule verification_critical_width_vs_piles:
     input:
         discharges=expand("results/L{L}/discharges.parquet", L=LENGTHS),
-        banks=expand("results/L{L}/bank.parquet", L=LENGTHS),
+        deposit_times=lambda wc: timing_tables("deposit"),
+        discharge_times=lambda wc: timing_tables("discharge"),
     output:
         report(
             "results/verification/critical_width_vs_piles.csv", category="Verification"
@@ -49,8 +46,6 @@ rule verification_critical_width_vs_piles:
         "logs/verification/critical_width_vs_piles.log",
     benchmark:
         "benchmarks/verification/critical_width_vs_piles.tsv"
-    conda:
-        ENV
     params:
         model=STATS["peak"],
         window=STATS["peak_window"],
@@ -68,8 +63,6 @@ rule verification_stability:
         "logs/verification/stability.log",
     benchmark:
         "benchmarks/verification/stability.tsv"
-    conda:
-        ENV
     params:
         kns=VERIFY["stiff_kn"],
         ratios=VERIFY["kt_over_kn"],
@@ -86,8 +79,6 @@ rule verification_extreme_cases:
         "logs/verification/extreme_cases.log",
     benchmark:
         "benchmarks/verification/extreme_cases.tsv"
-    conda:
-        ENV
     script:
         "../scripts/verification_extreme_cases.py"
 
@@ -101,8 +92,6 @@ rule verification_leaves_out:
         "logs/verification/leaves_out.log",
     benchmark:
         "benchmarks/verification/leaves_out.tsv"
-    conda:
-        ENV
     params:
         steps=VERIFY["leaves_out_steps"],
         free_fall_length=VERIFY["free_fall_length"],
@@ -134,8 +123,6 @@ rule verification_figures:
         "logs/verification/figures.log",
     benchmark:
         "benchmarks/verification/figures.tsv"
-    conda:
-        ENV
     script:
         "../scripts/verification_figures.py"
 

@@ -1,5 +1,5 @@
-# Thin: unpack snakemake, call pilesim.
+# Thin: unpack snakemake, call pilesim; a failure's traceback goes into the job's log.
 from pilesim import pipeline
 
-pipeline.setup_logging(snakemake.log[0])
-pipeline.compile_kernels(snakemake.output[0])
+with pipeline.logged(snakemake.log[0]):
+    pipeline.compile_kernels(snakemake.output[0])

@@ -1,6 +1,8 @@
-# Thin: unpack snakemake, call pilesim.
+# Thin: unpack snakemake, call pilesim; a failure's traceback goes into the job's log.
 from pilesim import pipeline
 
-pipeline.setup_logging(snakemake.log[0])
-p = snakemake.params
-pipeline.discharge_chunk(snakemake.input.bank, p.w, p.physics, p.protocol, snakemake.output[0])
+with pipeline.logged(snakemake.log[0]):
+    p = snakemake.params
+    pipeline.discharge_chunk(
+        snakemake.input.bank, p.w, p.physics, p.protocol, snakemake.output.table, snakemake.output.timing
+    )

@@ -1,6 +1,6 @@
-# Thin: unpack snakemake, call pilesim.
+# Thin: unpack snakemake, call pilesim; a failure's traceback goes into the job's log.
 from pilesim import pipeline
 
-pipeline.setup_logging(snakemake.log[0])
-p, i = snakemake.params, snakemake.input
-pipeline.fig1(i.bank, p.pile_id, list(i.snapshots), list(snakemake.output), p.style)
+with pipeline.logged(snakemake.log[0]):
+    p, i = snakemake.params, snakemake.input
+    pipeline.fig1(i.bank, p.pile_id, list(i.snapshots), list(snakemake.output), p.style)

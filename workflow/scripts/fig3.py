@@ -1,5 +1,5 @@
-# Thin: unpack snakemake, call pilesim.
+# Thin: unpack snakemake, call pilesim; a failure's traceback goes into the job's log.
 from pilesim import pipeline
 
-pipeline.setup_logging(snakemake.log[0])
-pipeline.fig3(snakemake.input[0], list(snakemake.output), snakemake.params.style)
+with pipeline.logged(snakemake.log[0]):
+    pipeline.fig3(snakemake.input[0], list(snakemake.output), snakemake.params.style)

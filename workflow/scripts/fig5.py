@@ -1,6 +1,6 @@
-# Thin: unpack snakemake, call pilesim.
+# Thin: unpack snakemake, call pilesim; a failure's traceback goes into the job's log.
 from pilesim import pipeline
 
-pipeline.setup_logging(snakemake.log[0])
-i = snakemake.input
-pipeline.fig5(i.peaks, i.critical, list(snakemake.output), snakemake.params.style)
+with pipeline.logged(snakemake.log[0]):
+    i = snakemake.input
+    pipeline.fig5(i.peaks, i.critical, list(snakemake.output), snakemake.params.style)

@@ -1,8 +1,8 @@
-# Thin: unpack snakemake, call pilesim.
+# Thin: unpack snakemake, call pilesim; a failure's traceback goes into the job's log.
 from pilesim import pipeline
 
-pipeline.setup_logging(snakemake.log[0])
-p = snakemake.params
-pipeline.heights(
-    list(snakemake.input), p.replicates, p.confidence, p.seed, snakemake.output.table, snakemake.output.replicates
-)
+with pipeline.logged(snakemake.log[0]):
+    p = snakemake.params
+    pipeline.heights(
+        list(snakemake.input), p.replicates, p.confidence, p.seed, snakemake.output.table, snakemake.output.replicates
+    )

@@ -1,6 +1,6 @@
-# Thin: unpack snakemake, call pilesim.
+# Thin: unpack snakemake, call pilesim; a failure's traceback goes into the job's log.
 from pilesim import pipeline
 
-pipeline.setup_logging(snakemake.log[0])
-p = snakemake.params
-pipeline.verification_statistical_accuracy(p.length, p.piles, p.widths, p.seed, snakemake.output[0])
+with pipeline.logged(snakemake.log[0]):
+    p = snakemake.params
+    pipeline.verification_statistical_accuracy(p.length, p.piles, p.widths, p.seed, snakemake.output[0])

@@ -124,6 +124,32 @@ def fig1(pile, snapshots: list[dict], outputs, style: dict | None = None) -> Non
         save(fig, outputs)
 
 
+def force_chains(length: float, panels: list[tuple[str, pd.DataFrame, float]], outputs, style: dict | None = None):
+    """One panel per (title, contact segments, hole width): each contact drawn between the two centres
+    with a width proportional to its normal force -- the force chains that hold the heap up."""
+    from matplotlib.collections import LineCollection
+
+    with plt.rc_context({**STYLE, **(style or {})}):
+        n = len(panels)
+        fig, axes = plt.subplots(n, 1, figsize=(COLUMN_WIDTH, 1.3 * n + 0.3), sharex=True, constrained_layout=True)
+        axes = np.atleast_1d(axes)
+        scale = max((float(t["fn"].max()) for _, t, _ in panels if len(t)), default=1.0)
+        top = max((float(t[["y0", "y1"]].to_numpy().max()) for _, t, _ in panels if len(t)), default=1.0)
+        for ax, (title, seg, hole) in zip(axes, panels):
+            if len(seg):
+                fn = seg["fn"].clip(lower=0.0).to_numpy()
+                lines = np.stack([seg[["x0", "y0"]].to_numpy(), seg[["x1", "y1"]].to_numpy()], axis=1)
+                ax.add_collection(LineCollection(lines, linewidths=0.2 + 2.5 * fn / scale, colors="k"))
+            _floor(ax, length, hole)
+            ax.set_title(f"{title}: {len(seg)} contacts", fontsize=8, loc="left")
+            ax.set_aspect("equal")
+            ax.set_xlim(-length / 2 - 1, length / 2 + 1)
+            ax.set_ylim(-1.0, top + 1.0)
+            ax.set_yticks([])
+        axes[-1].set_xlabel(r"$x/\bar d$ (line width $\propto$ normal force)")
+        save(fig, outputs)
+
+
 def fig2(cdf: pd.DataFrame, length: float, widths: Sequence[float] | None, outputs, style: dict | None = None) -> None:
     """Semi-log F(s) = P(S >= s) at one L for several w."""
     with plt.rc_context({**STYLE, **(style or {})}):

@@ -81,14 +81,16 @@ def statistical_accuracy(
 
 def critical_width_vs_piles(
     discharges: pd.DataFrame,
-    banks: pd.DataFrame,
+    deposit_times: pd.DataFrame,
+    discharge_times: pd.DataFrame,
     fractions=(0.25, 0.5, 1.0),
     replicates: int = 200,
     model: str = fits.PEAK_MODEL,
     window: float | None = fits.PEAK_WINDOW,
     seed: int = 0,
 ) -> pd.DataFrame:
-    """Bootstrap error of w_c(L) and w_c(inf) with the first n piles of each L, against the CPU they cost."""
+    """Bootstrap error of w_c(L) and w_c(inf) with the first n piles of each L, against the CPU they cost
+    (the wall times of the timing tables: per bank pile and per discharge)."""
     rows = []
     lengths = sorted(discharges["L"].unique())
     for frac in fractions:
@@ -98,8 +100,9 @@ def critical_width_vs_piles(
             ids = np.sort(d["pile_id"].unique())
             keep = ids[: max(2, int(round(frac * ids.size)))]
             sub = d[d["pile_id"].isin(keep)]
-            b = banks[(banks["L"] == length) & banks["pile_id"].isin(keep)]
-            cpu += float(b["wall_s"].sum() + sub["wall_s"].sum())
+            b = deposit_times[(deposit_times["L"] == length) & deposit_times["pile_id"].isin(keep)]
+            t_sub = discharge_times[(discharge_times["L"] == length) & discharge_times["pile_id"].isin(keep)]
+            cpu += float(b["wall_s"].sum() + t_sub["wall_s"].sum())
             table, reps = statistics.height_statistics(sub, replicates, 0.95, seed)
             t = table.sort_values("w")
             c = fits.critical_width(t["w"], t["sigma_h_over_L"], t["sigma_se"], reps[float(length)], model, window)

@@ -1,0 +1,6 @@
+# Thin: unpack snakemake, call pilesim; a failure's traceback goes into the job's log.
+from pilesim import pipeline
+
+with pipeline.logged(snakemake.log[0]):
+    p, i = snakemake.params, snakemake.input
+    pipeline.fig1_forces(i.bank, p.pile_id, list(i.contacts), p.widths, list(snakemake.output), p.style)
