@@ -77,6 +77,8 @@ properties:
     additionalProperties: false
     properties:
       detect_arch: {type: boolean}
+      stop: {enum: [static, answer], description: "static: the whole heap at rest; answer: the hole's neighbourhood"}
+      answer_margin: {type: number, minimum: 0}
       equilibrium: {$ref: "#/$defs/equilibrium"}
   statistics:
     type: object
@@ -102,6 +104,9 @@ properties:
       leaves_out_steps: {type: integer, minimum: 100}
       free_fall_length: {type: number, exclusiveMinimum: 0}
       seeds: {type: integer, minimum: 2}
+      stop_rule_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
+      stop_rule_piles: {type: integer, minimum: 1}
+      stop_rule_margins: {type: array, items: {type: number, minimum: 0}}
   limits:
     description: >
       sane upper bounds that stop a mistyped value before it runs for days or

@@ -18,3 +18,6 @@ verification:
   leaves_out_steps: 2000
   free_fall_length: 10
   seeds: 2
+  stop_rule_lengths: [10]
+  stop_rule_piles: 1
+  stop_rule_margins: [3.0]

@@ -83,3 +83,29 @@ def test_bad_width(pile, w):
 def test_discharge_of_something_that_is_not_a_pile_names_the_argument(not_a_pile):
     with pytest.raises(TypeError, match="pile must be a pilesim.Pile"):
         discharge(not_a_pile, 3.0)
+
+
+def test_a_discharge_that_stops_when_its_answer_is_known_agrees_with_the_strict_one(pile):
+    # the hole's neighbourhood at rest fixes s and h; the strict rule waits for the whole heap
+    strict = DischargeProtocol()
+    early = DischargeProtocol(stop="answer")
+    for w in (2.0, 4.0, 6.0):
+        a, b = discharge(pile, w, protocol=strict), discharge(pile, w, protocol=early)
+        assert b.avalanche_size == a.avalanche_size and abs(b.centre_height - a.centre_height) <= 1e-3
+        assert b.steps <= a.steps and b.stopped_by == "equilibrium"
+
+
+def test_the_stop_rule_study_measures_the_candidate_inside_the_strict_run():
+    from pilesim.verification.stop_rule import stop_rule_study, summary
+
+    t = stop_rule_study([12.0], [0.0, 3.0], piles=1, seed=3, margins=(3.0,))
+    assert len(t) == 2 and (t["steps_early"] <= t["steps_strict"]).all()
+    no_hole = t[t["w"] == 0.0].iloc[0]
+    assert no_hole["s_early"] == no_hole["s_strict"] == 0 and no_hole["saving"] >= 0
+    s = summary(t)
+    assert list(s.columns) == ["margin", "discharges", "same_s", "h_within_1e-3", "worst_h_gap", "step_saving"]
+
+
+def test_an_unknown_stop_rule_is_refused():
+    with pytest.raises(ValueError, match="stop must be 'static' or 'answer'"):
+        DischargeProtocol(stop="soon")

@@ -127,12 +127,20 @@ def test_verification_target_writes_its_tables_and_figures(project):
         "stability",
         "extreme_cases",
         "leaves_out",
+        "stop_rule",
     ):
         assert (out / f"{name}.csv").stat().st_size > 100
     for name in ("work_precision", "statistical_accuracy", "critical_width_vs_piles"):
         assert (project / "figures" / "verification" / f"{name}.pdf").exists()
     extreme = (out / "extreme_cases.csv").read_text().splitlines()
     assert len(extreme) == 14 and all(line.rstrip().endswith("True") for line in extreme[1:])
+    # the stop-rule study ran every width of the grid, each discharge to the strict criteria
+    import pandas as pd
+
+    assert "step_saving" in (out / "stop_rule_summary.csv").read_text()
+    stop = pd.read_csv(out / "stop_rule.csv")
+    assert len(stop) == 6 and set(stop["w"]) == {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}
+    assert (stop["steps_early"] <= stop["steps_strict"]).all()
 
 
 def test_report_has_the_figures_the_summary_and_the_configuration(project):

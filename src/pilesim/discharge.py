@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 
 from .arch import blocking_arch
-from .equilibrium import EquilibriumCriteria, protocol_from_dict, relax
+from .equilibrium import EquilibriumCriteria, at_rest_near_centre, protocol_from_dict, relax
 from .params import Floor, Params
 from .pile import Pile, restore
 
@@ -40,6 +40,19 @@ class DischargeProtocol:
 
     equilibrium: EquilibriumCriteria = field(default_factory=lambda: DISCHARGE_EQUILIBRIUM)
     detect_arch: bool = False
+    #: "static": stop when the whole heap is at static equilibrium; "answer": when the grains within
+    #: w/2 + ``answer_margin`` of the centre are at rest (s and h are then fixed, even while the far
+    #: flanks creep: results/verification/stop_rule.csv measures it)
+    stop: str = "static"
+    answer_margin: float = 3.0
+
+    def __post_init__(self) -> None:
+        if self.stop not in ("static", "answer"):
+            raise ValueError(f"DischargeProtocol.stop must be 'static' or 'answer', got {self.stop!r}")
+        if not (math.isfinite(self.answer_margin) and self.answer_margin >= 0):
+            raise ValueError(
+                f"DischargeProtocol.answer_margin must be a finite number >= 0, got {self.answer_margin!r}"
+            )
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -146,7 +159,14 @@ def discharge(
         def hook(s):
             on_check(s, floor)
 
-    reached, _ = relax(sim, protocol.equilibrium, hook)
+    test = None
+    if protocol.stop == "answer":
+        half, crit = 0.5 * w + protocol.answer_margin, protocol.equilibrium
+
+        def test(s):
+            return at_rest_near_centre(s, half, crit)
+
+    reached, _ = relax(sim, protocol.equilibrium, hook, test)
     pos = sim.positions
     d = sim.diameters
     ids = sim.ids

@@ -93,19 +93,22 @@ def is_static(figures: dict[str, float], criteria: EquilibriumCriteria) -> bool:
     )
 
 
-def relax(sim, criteria: EquilibriumCriteria, on_check=None) -> tuple[bool, dict[str, float]]:
+def relax(sim, criteria: EquilibriumCriteria, on_check=None, test=None) -> tuple[bool, dict[str, float]]:
     """Run until static equilibrium or ``criteria.max_time``; returns (reached, figures).
 
     ``on_check(sim)``, if given, is called at every check (every
     ``criteria.check_interval``): the hook a recorder of frames uses; the run
-    itself is the same with or without it."""
+    itself is the same with or without it.  ``test(sim)`` replaces the four
+    criteria of the whole heap as what must hold at ``confirmations`` checks in
+    a row (a discharge that stops when its answer is known)."""
     passed = 0
 
     def settled(s) -> bool:
         nonlocal passed
         if on_check is not None:
             on_check(s)
-        passed = passed + 1 if is_static(equilibrium_figures(s), criteria) else 0
+        ok = test(s) if test is not None else is_static(equilibrium_figures(s), criteria)
+        passed = passed + 1 if ok else 0
         return passed >= criteria.confirmations
 
     if sim.n == 0:

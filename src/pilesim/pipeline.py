@@ -413,6 +413,23 @@ def verification_leaves_out(steps: int, free_fall_length: float, seeds: int, out
     _verification_table("leaves_out", table, out)
 
 
+def verification_stop_rule(
+    lengths: Sequence[float],
+    widths: Sequence[float],
+    piles: int,
+    margins: Sequence[float],
+    seed: int,
+    protocol: dict,
+    out: str,
+    summary_out: str,
+) -> None:
+    from .verification.stop_rule import stop_rule_study, summary
+
+    table = stop_rule_study(lengths, widths, int(piles), int(seed), tuple(margins), make_discharge(protocol))
+    write_csv(table, out)
+    _verification_table("stop_rule_summary", summary(table), summary_out)
+
+
 def verification_figures(work_precision: str, statistical: str, piles: str, outputs: Sequence[str]) -> None:
     from .plots import verification as vp
 

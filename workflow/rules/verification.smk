@@ -100,6 +100,29 @@ rule verification_leaves_out:
         "../scripts/verification_leaves_out.py"
 
 
+rule verification_stop_rule:
+    input:
+        kernels=KERNELS,
+    output:
+        table=report("results/verification/stop_rule.csv", category="Verification"),
+        summary=report(
+            "results/verification/stop_rule_summary.csv", category="Verification"
+        ),
+    log:
+        "logs/verification/stop_rule.log",
+    benchmark:
+        "benchmarks/verification/stop_rule.tsv"
+    params:
+        lengths=VERIFY["stop_rule_lengths"],
+        widths=[float(w) for w in WIDTHS],
+        piles=VERIFY["stop_rule_piles"],
+        margins=VERIFY["stop_rule_margins"],
+        seed=config["seed"],
+        protocol=DISCHARGE,
+    script:
+        "../scripts/verification_stop_rule.py"
+
+
 rule verification_figures:
     input:
         work_precision="results/verification/work_precision.csv",
@@ -133,3 +156,4 @@ rule verification:
         rules.verification_stability.output,
         rules.verification_extreme_cases.output,
         rules.verification_leaves_out.output,
+        rules.verification_stop_rule.output,

@@ -10,7 +10,9 @@ class VerificationSettings:
     """``length``, ``piles``, ``widths``: the statistical-accuracy study (widths below,
     near and above the transition at L = 25); ``stiff_kn``, ``kt_over_kn``: the
     stiff contacts of the stability study; ``leaves_out_steps``,
-    ``free_fall_length``, ``seeds``: the sizes of the leaves-out study."""
+    ``free_fall_length``, ``seeds``: the sizes of the leaves-out study;
+    ``stop_rule_*``: the lengths, piles per length and neighbourhood margins of
+    the stop-rule study (at every width of the study's grid)."""
 
     length: float = 25.0
     piles: int = 8
@@ -20,6 +22,9 @@ class VerificationSettings:
     leaves_out_steps: int = 20000
     free_fall_length: float = 25.0
     seeds: int = 4
+    stop_rule_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
+    stop_rule_piles: int = 6
+    stop_rule_margins: tuple[float, ...] = (1.0, 2.0, 3.0, 5.0)
 
 
 DEFAULTS = VerificationSettings()
