@@ -19,14 +19,14 @@ def tracked_files():
 
 def test_no_tracked_file_points_outside_the_repository():
     # the model is documented in docs/model.md; a clone has nothing beside it
-    needle = "../" + "shared"  # spelt in two so that this file does not match itself
+    needle = "shared" + "/"  # what the grep of the issue looks for, spelt in two so that this file passes
     offenders = []
     for path in tracked_files():
         try:
             text = path.read_text()
         except UnicodeDecodeError:
             continue
-        if needle in text or "shared/" + "MODEL" in text:
+        if needle in text:
             offenders.append(str(path.relative_to(REPO)))
     assert offenders == []
 
