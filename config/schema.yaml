@@ -107,6 +107,9 @@ properties:
       stop_rule_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
       stop_rule_piles: {type: integer, minimum: 1}
       stop_rule_margins: {type: array, items: {type: number, minimum: 0}}
+      dt_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
+      dt_piles: {type: array, items: {type: integer, minimum: 2}}
+      dt_safeties: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
   limits:
     description: >
       sane upper bounds that stop a mistyped value before it runs for days or

@@ -71,3 +71,22 @@ def test_critical_width_error_shrinks_with_piles():
     assert cpu[1.0] == pytest.approx(2 * (80 * 1.0 + 80 * 21 * 0.1))  # every pile of both L, all 21 widths
     se = t[t["quantity"] == "w_c(L)"].pivot(index="L", columns="fraction", values="bootstrap_se")
     assert (se[1.0] < se[0.25]).all()
+
+
+def test_dt_observables_compares_every_observable_with_the_finest_step():
+    import warnings
+
+    from pilesim.verification.dt_observables import dt_observables, verdict
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the unstable step leaves piles short of equilibrium first
+        t = dt_observables({10.0: 4}, [1.0, 3.0, 5.0], (0.04, 0.16, 0.9), seed=2, replicates=50)
+    ref = t[t["dt_safety"] == 0.04]
+    assert set(ref["observable"]) == {"N", "mean_h_over_L", "sigma_h_over_L", "F(s)", "w_c"}
+    assert ref["indistinguishable"].all()  # the reference against itself
+    coarse = t[(t["dt_safety"] == 0.16) & (t["observable"] == "F(s)")]
+    assert len(coarse) == 3 and coarse["ks_p"].between(0, 1).all()
+    # far beyond the bound of the stiffest many-contact modes the pile blows up: recorded, not hidden
+    v = verdict(t).set_index("dt_safety")
+    assert bool(v.loc[0.9, "unstable"]) and not bool(v.loc[0.04, "unstable"])
+    assert "overlaps" in t[t["observable"] == "stable"]["unstable"].iloc[0]

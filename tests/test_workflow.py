@@ -128,6 +128,7 @@ def test_verification_target_writes_its_tables_and_figures(project):
         "extreme_cases",
         "leaves_out",
         "stop_rule",
+        "dt_observables",
     ):
         assert (out / f"{name}.csv").stat().st_size > 100
     for name in ("work_precision", "statistical_accuracy", "critical_width_vs_piles"):
@@ -138,6 +139,8 @@ def test_verification_target_writes_its_tables_and_figures(project):
     import pandas as pd
 
     assert "step_saving" in (out / "stop_rule_summary.csv").read_text()
+    assert "differ_by_chance_95" in (out / "dt_observables_verdict.csv").read_text()
+    assert (project / "figures" / "verification" / "dt_observables.png").stat().st_size > 1000
     stop = pd.read_csv(out / "stop_rule.csv")
     assert len(stop) == 6 and set(stop["w"]) == {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}
     assert (stop["steps_early"] <= stop["steps_strict"]).all()

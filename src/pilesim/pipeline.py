@@ -430,6 +430,36 @@ def verification_stop_rule(
     _verification_table("stop_rule_summary", summary(table), summary_out)
 
 
+def verification_dt_observables(
+    lengths: Sequence[float],
+    piles: Sequence[int],
+    widths: Sequence[float],
+    dt_safeties: Sequence[float],
+    seed: int,
+    replicates: int,
+    protocol: dict,
+    out: str,
+    verdict_out: str,
+    figure_outputs: Sequence[str],
+) -> None:
+    from .plots import verification as vp
+    from .verification.dt_observables import dt_observables, verdict
+
+    if len(lengths) != len(piles):
+        raise ValueError("verification.dt_lengths and verification.dt_piles must have the same length")
+    table = dt_observables(
+        dict(zip(map(float, lengths), map(int, piles))),
+        widths,
+        dt_safeties,
+        int(seed),
+        int(replicates),
+        make_discharge(protocol),
+    )
+    write_csv(table, out)
+    _verification_table("dt_observables_verdict", verdict(table), verdict_out)
+    vp.dt_observables(table, figure_outputs)
+
+
 def verification_figures(work_precision: str, statistical: str, piles: str, outputs: Sequence[str]) -> None:
     from .plots import verification as vp
 

@@ -123,6 +123,31 @@ rule verification_stop_rule:
         "../scripts/verification_stop_rule.py"
 
 
+rule verification_dt_observables:
+    input:
+        kernels=KERNELS,
+    output:
+        table=report("results/verification/dt_observables.csv", category="Verification"),
+        verdict=report(
+            "results/verification/dt_observables_verdict.csv", category="Verification"
+        ),
+        figure=multiext("figures/verification/dt_observables", ".pdf", ".png"),
+    log:
+        "logs/verification/dt_observables.log",
+    benchmark:
+        "benchmarks/verification/dt_observables.tsv"
+    params:
+        lengths=VERIFY["dt_lengths"],
+        piles=VERIFY["dt_piles"],
+        widths=[float(w) for w in WIDTHS],
+        dt_safeties=VERIFY["dt_safeties"],
+        seed=config["seed"],
+        replicates=STATS["bootstrap"],
+        protocol=DISCHARGE,
+    script:
+        "../scripts/verification_dt_observables.py"
+
+
 rule verification_figures:
     input:
         work_precision="results/verification/work_precision.csv",
@@ -157,3 +182,4 @@ rule verification:
         rules.verification_extreme_cases.output,
         rules.verification_leaves_out.output,
         rules.verification_stop_rule.output,
+        rules.verification_dt_observables.output,

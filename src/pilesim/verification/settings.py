@@ -12,7 +12,9 @@ class VerificationSettings:
     stiff contacts of the stability study; ``leaves_out_steps``,
     ``free_fall_length``, ``seeds``: the sizes of the leaves-out study;
     ``stop_rule_*``: the lengths, piles per length and neighbourhood margins of
-    the stop-rule study (at every width of the study's grid)."""
+    the stop-rule study (at every width of the study's grid); ``dt_*``: the
+    lengths, piles per length and steps (fractions of the stability bound, the
+    finest is the reference) of the time-step study of every observable."""
 
     length: float = 25.0
     piles: int = 8
@@ -25,6 +27,9 @@ class VerificationSettings:
     stop_rule_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
     stop_rule_piles: int = 6
     stop_rule_margins: tuple[float, ...] = (1.0, 2.0, 3.0, 5.0)
+    dt_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
+    dt_piles: tuple[int, ...] = (32, 32, 6)
+    dt_safeties: tuple[float, ...] = (0.04, 0.08, 0.16, 0.24, 0.32, 0.48)
 
 
 DEFAULTS = VerificationSettings()
