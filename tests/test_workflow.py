@@ -303,3 +303,19 @@ def test_snakefmt_is_clean():
     files = [REPO / "Snakefile", *sorted((REPO / "workflow" / "rules").glob("*.smk"))]
     proc = subprocess.run(["snakefmt", "--check", *map(str, files)], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_cheap_rules_are_local_and_the_slurm_profile_leaves_account_and_partition_to_the_plugin():
+    text = (REPO / "Snakefile").read_text()
+    block = text.split("localrules:", 1)[1].split("\n\n", 1)[0]
+    local = {name.strip(" ,") for name in block.split() if name.strip(" ,")}
+    cheap = {"all", "deposit_bank_table", "discharge_table", "report_config", "verification", "verification_figures"}
+    for stage in ("statistics", "figures"):
+        cheap |= set(re.findall(r"^rule (\w+):", (REPO / "workflow" / "rules" / f"{stage}.smk").read_text(), re.M))
+    assert cheap <= local, cheap - local
+    assert not local & {"deposit_chunk", "discharge_chunk"}  # the work itself goes to the cluster
+    profile = (REPO / "profiles" / "slurm" / "config.yaml").read_text()
+    assert not re.search(r"^\s*slurm_(account|partition):", profile, re.M)  # commented out
+    assert not (REPO / "workflow" / "envs").exists() and "conda:" not in "".join(
+        p.read_text() for p in (REPO / "workflow" / "rules").glob("*.smk")
+    )
