@@ -222,3 +222,8 @@ def test_config_readme_describes_every_key_with_the_package_default():
             continue
         assert key in rows, f"config/README.md does not describe {key}"
         assert yaml.safe_load(rows[key]) == value, f"{key}: README says {rows[key]}, the package {value!r}"
+
+
+def test_the_time_step_study_needs_one_pile_count_per_length():
+    with pytest.raises(ValueError, match="'verification.dt_piles'"):
+        check_config(_config(verification={"dt_lengths": [10, 20], "dt_piles": [4]}))

@@ -255,6 +255,12 @@ def check_config(config: dict[str, Any]) -> dict[str, Any]:
             f"{bound:.6g} of the stiffest mode for these params; choose dt < {bound:.6g}, or dt: null to "
             f"take dt_safety (0 < dt_safety < 1) times the bound"
         )
+    verify = resolved["verification"]
+    if len(verify["dt_lengths"]) != len(verify["dt_piles"]):
+        raise ValueError(
+            f"config key 'verification.dt_piles': {len(verify['dt_piles'])} entries for "
+            f"{len(verify['dt_lengths'])} dt_lengths; give one pile count per length"
+        )
     # figures: the L they show must be run, the pile must exist
     for name in ("fig1", "fig2"):
         wanted = resolved["figures"][name]["length"]

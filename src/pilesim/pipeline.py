@@ -430,31 +430,34 @@ def verification_stop_rule(
     _verification_table("stop_rule_summary", summary(table), summary_out)
 
 
-def verification_dt_observables(
-    lengths: Sequence[float],
-    piles: Sequence[int],
+def verification_dt_observables_length(
+    length: float,
+    piles: int,
     widths: Sequence[float],
     dt_safeties: Sequence[float],
     seed: int,
     replicates: int,
     protocol: dict,
     out: str,
-    verdict_out: str,
-    figure_outputs: Sequence[str],
 ) -> None:
-    from .plots import verification as vp
-    from .verification.dt_observables import dt_observables, verdict
+    """The time-step study at one L (one job per L, so they run side by side)."""
+    from .verification.dt_observables import dt_observables
 
-    if len(lengths) != len(piles):
-        raise ValueError("verification.dt_lengths and verification.dt_piles must have the same length")
     table = dt_observables(
-        dict(zip(map(float, lengths), map(int, piles))),
-        widths,
-        dt_safeties,
-        int(seed),
-        int(replicates),
-        make_discharge(protocol),
+        {float(length): int(piles)}, widths, dt_safeties, int(seed), int(replicates), make_discharge(protocol)
     )
+    _verification_table(f"dt_observables L={length:g}", table, out)
+
+
+def verification_dt_observables(
+    tables: Sequence[str], out: str, verdict_out: str, figure_outputs: Sequence[str]
+) -> None:
+    """The time-step study of every L: the whole table, the verdict per step, the figure."""
+    from .plots import verification as vp
+    from .verification.dt_observables import verdict
+
+    table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
+    table["unstable"] = table["unstable"].fillna("")
     write_csv(table, out)
     _verification_table("dt_observables_verdict", verdict(table), verdict_out)
     vp.dt_observables(table, figure_outputs)

@@ -78,6 +78,14 @@ def timing_tables(stage):
     ]
 
 
+DT_LENGTHS = [format_length(length) for length in VERIFY["dt_lengths"]]
+
+
+def dt_piles(length):
+    """Piles of the time-step study at one of its lengths (dt_lengths and dt_piles pair up)."""
+    return dict(zip(DT_LENGTHS, VERIFY["dt_piles"]))[format_length(float(length))]
+
+
 def figure_length(key):
     """The L a figure shows: its configured one (check_config made sure it is run), else the largest."""
     wanted = FIGS[key]["length"]

@@ -123,9 +123,30 @@ rule verification_stop_rule:
         "../scripts/verification_stop_rule.py"
 
 
-rule verification_dt_observables:
+rule verification_dt_observables_length:
     input:
         kernels=KERNELS,
+    output:
+        "results/verification/dt_observables/L{L}.csv",
+    log:
+        "logs/verification/dt_observables_L{L}.log",
+    benchmark:
+        "benchmarks/verification/dt_observables_L{L}.tsv"
+    params:
+        length=lambda wc: float(wc.L),
+        piles=lambda wc: dt_piles(wc.L),
+        widths=[float(w) for w in WIDTHS],
+        dt_safeties=VERIFY["dt_safeties"],
+        seed=config["seed"],
+        replicates=STATS["bootstrap"],
+        protocol=DISCHARGE,
+    script:
+        "../scripts/verification_dt_observables_length.py"
+
+
+rule verification_dt_observables:
+    input:
+        expand("results/verification/dt_observables/L{L}.csv", L=DT_LENGTHS),
     output:
         table=report("results/verification/dt_observables.csv", category="Verification"),
         verdict=report(
@@ -136,14 +157,6 @@ rule verification_dt_observables:
         "logs/verification/dt_observables.log",
     benchmark:
         "benchmarks/verification/dt_observables.tsv"
-    params:
-        lengths=VERIFY["dt_lengths"],
-        piles=VERIFY["dt_piles"],
-        widths=[float(w) for w in WIDTHS],
-        dt_safeties=VERIFY["dt_safeties"],
-        seed=config["seed"],
-        replicates=STATS["bootstrap"],
-        protocol=DISCHARGE,
     script:
         "../scripts/verification_dt_observables.py"
 

@@ -1,0 +1,8 @@
+# Thin: unpack snakemake, call pilesim; a failure's traceback goes into the job's log.
+from pilesim import pipeline
+
+with pipeline.logged(snakemake.log[0]):
+    p = snakemake.params
+    pipeline.verification_dt_observables_length(
+        p.length, p.piles, p.widths, p.dt_safeties, p.seed, p.replicates, p.protocol, snakemake.output[0]
+    )
