@@ -29,6 +29,7 @@ from .io import (
     write_table,
     write_text,
 )
+from .params import Floor
 
 log = logging.getLogger("pilesim")
 
@@ -150,7 +151,7 @@ def contact_segments(frame) -> pd.DataFrame:
     with their normal and tangential forces: what a force-chain drawing needs."""
     c = frame.contacts
     i, j, k = c["pair_i"], c["pair_j"], c["floor_i"]
-    site_x = -0.5 * frame.length + frame.floor_d * np.asarray(c["floor_site"])
+    site_x = Floor(frame.length, frame.hole_width, frame.floor_d).site_x()[np.asarray(c["floor_site"], np.int64)]
     return pd.DataFrame(
         {
             "x0": np.concatenate([frame.x[i], frame.x[k]]),
