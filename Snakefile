@@ -1,6 +1,7 @@
 # pilesim: the discharge of a 2-D granular pile through a hole in its floor
 # (Magalhaes, Moreira & Atman, Phys. Rev. E).  Rules chain: deposition -> bank
-# of piles -> one discharge per outlet width -> statistics -> Figs 1-5.
+# of piles -> one discharge per outlet width -> statistics -> Figs 1-5 -> the
+# comparison with the paper.
 from snakemake.utils import min_version, validate
 
 from pilesim.config import numbers_from_text
@@ -26,6 +27,7 @@ include: "workflow/rules/deposit.smk"
 include: "workflow/rules/discharge.smk"
 include: "workflow/rules/statistics.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/comparison.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/verification.smk"
 include: "workflow/rules/movies.smk"
@@ -39,12 +41,15 @@ localrules:
     discharge_table,
     statistics_cdf,
     statistics_heights,
+    statistics_regimes,
     statistics_peaks,
     statistics_critical_width,
     statistics_summary,
+    comparison_paper,
     figures_fig1,
     figures_fig1_forces,
     figures_fig2,
+    figures_collapse_probability,
     figures_fig3,
     figures_fig4,
     figures_fig5,
@@ -57,6 +62,7 @@ rule all:
     default_target: True
     input:
         FIGURES,
+        COMPARISON,
         "results/summary.csv",
         "results/summary.md",
         "results/config_used.yaml",

@@ -109,6 +109,8 @@ properties:
       stop_rule_margins: {type: array, items: {type: number, minimum: 0}}
       dt_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
       dt_piles: {type: array, items: {type: integer, minimum: 2}}
+      pile_count_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
+      pile_count_piles: {type: array, items: {type: integer, minimum: 2}}
       dt_safeties: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
   limits:
     description: >
@@ -130,7 +132,12 @@ properties:
         properties:
           length: {type: [number, "null"], description: "the L shown; null: the largest L run"}
           widths: {type: array, items: {type: number, minimum: 0}}
-          pile: {type: integer, minimum: 0}
+          outcomes:
+            type: array
+            items: {enum: [clog, collapse]}
+            description: "with pile null: how the discharge at each width must end for a pile to be shown"
+          candidates: {type: integer, minimum: 1, description: "with pile null: bank piles 0 .. candidates-1 are tried"}
+          pile: {type: [integer, "null"], minimum: 0, description: "null: chosen by rule (outcomes, candidates)"}
           style: {type: object}
       fig2:
         type: object

@@ -7,7 +7,7 @@ seed: 7
 deposition: {min_layers: 10}
 statistics: {bootstrap: 200}
 figures:
-  fig1: {length: 15, widths: [1.0, 3.0], pile: 0}
+  fig1: {length: 15, widths: [1.0, 4.0], outcomes: [clog, collapse], candidates: 4}
   fig2: {length: 15}
 verification:
   length: 10
@@ -24,3 +24,5 @@ verification:
   dt_lengths: [10]
   dt_piles: [3]
   dt_safeties: [0.04, 0.16]
+  pile_count_lengths: [10]
+  pile_count_piles: [2]

@@ -61,6 +61,64 @@ def test_full_run_makes_all_five_figures_and_the_summary(project):
     assert list((project / "benchmarks").rglob("*.tsv"))
 
 
+def test_the_run_compares_itself_with_the_paper(project):
+    import pandas as pd
+
+    table = pd.read_csv(project / "results" / "paper_comparison.csv")
+    # L = 10 and 15 are not the paper's sizes: every per-size row says so, none invents a verdict
+    n_rows = table[table["quantity"] == "N"]
+    assert list(n_rows["L"]) == [25, 50, 75, 100, 125]
+    assert set(n_rows["verdict"]) == {"not run at this configuration"}
+    assert len(table) == 11 and table["verdict"].notna().all()
+    md = (project / "results" / "paper_comparison.md").read_text()
+    assert md.count("not run at this configuration") >= 7
+    regimes = pd.read_parquet(project / "results" / "statistics" / "regimes.parquet")
+    assert set(regimes["regime"]) <= {"one exponential", "two scales", "one large scale"}
+    assert (project / "figures" / "collapse_probability.pdf").stat().st_size > 1000
+
+
+def test_fig1_shows_a_pile_chosen_by_its_stated_rule(project):
+    import json
+
+    choice = json.loads((project / "results" / "L15" / "fig1" / "pile.json").read_text())
+    assert choice["candidates"] == 4 and choice["wanted"] == ["clog", "collapse"]
+    assert set(map(str, range(4))) == set(choice["outcomes"])
+    matching = [int(k) for k, v in choice["outcomes"].items() if v == choice["wanted"]]
+    assert choice["matches"] == len(matching)
+    if matching:  # the first match is shown
+        assert choice["matched"] and choice["pile_id"] == min(matching)
+    else:
+        assert not choice["matched"] and "none did" in choice["rule"]
+
+
+def test_readme_results_section_is_generated_from_the_run(project, tmp_path):
+    from pilesim.cli import END, START
+
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# title\n\n{START}\nold numbers\n{END}\n\n## after\n")
+    proc = subprocess.run(
+        [
+            "python",
+            "-m",
+            "pilesim.cli",
+            "readme",
+            "--readme",
+            str(readme),
+            "--results",
+            "results",
+            "--run",
+            "the test run",
+        ],
+        cwd=project,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, proc.stderr
+    text = readme.read_text()
+    assert "old numbers" not in text and text.startswith("# title") and text.endswith("## after\n")
+    assert "the test run" in text and "not run at this configuration" in text and "| L | piles |" in text
+
+
 def test_nothing_to_do_after_a_run(project):
     assert planned_jobs(project, "config/test.yaml") == {}
 
@@ -149,10 +207,10 @@ def test_verification_target_writes_its_tables_and_figures(project):
 def test_report_has_the_figures_the_summary_and_the_configuration(project):
     snakemake(project, "--configfile", "config/test.yaml", "--report", "report.html")
     html = (project / "report.html").read_text(errors="replace")
-    for item in ("fig1.pdf", "fig1_forces.pdf", "fig5.pdf", "summary.md", "config_used.yaml"):
+    for item in ("fig1.pdf", "fig1_forces.pdf", "fig5.pdf", "summary.md", "config_used.yaml", "paper_comparison.md"):
         assert item in html
     # captions and the workflow description take their numbers from the configuration run
-    assert "w = 1.0, 3.0" in html and "L = 15" in html and "95.0 %" in html and "pilesim" in html
+    assert "w = 1.0, 4.0" in html and "L = 15" in html and "95.0 %" in html and "pilesim" in html
 
 
 def test_cost_model_predicts_the_paper_scale_from_this_run(project):

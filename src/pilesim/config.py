@@ -39,14 +39,27 @@ class StatisticsSettings:
             raise ValueError(f"peak must be one of {sorted(fits.PEAKS)}, got {self.peak!r}")
 
 
+FIG1_OUTCOMES = ("clog", "collapse")
+
+
 @dataclass(frozen=True)
 class Fig1Settings:
     """The pile shown before and after discharges at ``widths`` (the paper: L = 75,
-    w = 2.2, 4.2, 5.2); ``length`` None: the largest L run."""
+    w = 2.2, 4.2, 5.2); ``length`` None: the largest L run.
+
+    ``pile`` None: the shown pile is chosen by rule -- the first of bank piles
+    0 .. ``candidates`` - 1 whose discharges end as ``outcomes`` says, one per
+    width ("clog": stopped by a blocking arch with grains over the centre;
+    "collapse": nothing left on x = 0), as in the paper's panels (b) clog,
+    (c) clog, (d) collapse; a study with fewer piles tries them all.  Every
+    candidate is discharged, so that how often a pile matches is measured too.
+    An integer ``pile`` shows that pile."""
 
     length: float | None = None
     widths: tuple[float, ...] = (2.2, 4.2, 5.2)
-    pile: int = 0
+    outcomes: tuple[str, ...] = ("clog", "clog", "collapse")
+    candidates: int = 8
+    pile: int | None = None
     style: dict = field(default_factory=dict)
 
 
@@ -261,6 +274,11 @@ def check_config(config: dict[str, Any]) -> dict[str, Any]:
             f"config key 'verification.dt_piles': {len(verify['dt_piles'])} entries for "
             f"{len(verify['dt_lengths'])} dt_lengths; give one pile count per length"
         )
+    if len(verify["pile_count_lengths"]) != len(verify["pile_count_piles"]):
+        raise ValueError(
+            f"config key 'verification.pile_count_piles': {len(verify['pile_count_piles'])} entries for "
+            f"{len(verify['pile_count_lengths'])} pile_count_lengths; give one pile count per length"
+        )
     # figures: the L they show must be run, the pile must exist
     for name in ("fig1", "fig2"):
         wanted = resolved["figures"][name]["length"]
@@ -272,7 +290,18 @@ def check_config(config: dict[str, Any]) -> dict[str, Any]:
     fig1 = resolved["figures"]["fig1"]
     shown = fig1["length"] if fig1["length"] is not None else max(lengths)
     available = piles_for(config, shown)
-    if fig1["pile"] >= available:
+    if fig1["pile"] is None:
+        if len(fig1["outcomes"]) != len(fig1["widths"]):
+            raise ValueError(
+                f"config key 'figures.fig1.outcomes': {len(fig1['outcomes'])} outcomes for "
+                f"{len(fig1['widths'])} widths; give one outcome ({' or '.join(FIG1_OUTCOMES)}) per width"
+            )
+        bad = [o for o in fig1["outcomes"] if o not in FIG1_OUTCOMES]
+        if bad:
+            raise ValueError(f"config key 'figures.fig1.outcomes': {bad} not among {list(FIG1_OUTCOMES)}")
+        if fig1["candidates"] < 1:
+            raise ValueError(f"config key 'figures.fig1.candidates': need >= 1, got {fig1['candidates']!r}")
+    elif fig1["pile"] >= available:
         raise ValueError(
             f"config key 'figures.fig1.pile': pile {fig1['pile']} does not exist at L = {shown:g}, which has "
             f"{available} piles (0 .. {available - 1})"

@@ -65,6 +65,18 @@ def fixture_path() -> str:
     return str(resources.files("pilesim") / "data" / BENCH_FIXTURE)
 
 
+def paper_values_path() -> str:
+    """What the paper reports, with its citation (package data): the reference of the comparison."""
+    return str(resources.files("pilesim") / "data" / "paper_values.yaml")
+
+
+def read_yaml(path: str) -> dict:
+    import yaml
+
+    with open(path, encoding="utf-8") as fh:
+        return yaml.safe_load(fh)
+
+
 # ---------------------------------------------------------------------- atomic writes
 def _umask() -> int:
     mask = os.umask(0)

@@ -165,13 +165,13 @@ def contact_segments(frame) -> pd.DataFrame:
     )
 
 
-def discharge_snapshot(
-    bank: str, pile_id: int, w: float, physics: dict, protocol: dict, out: str, contacts_out: str
-) -> None:
-    """A discharge whose final grains and arch are kept (Fig. 1), and its contact forces (force chains)."""
+def snapshot(pile, w: float, physics: dict, protocol: dict) -> tuple[pd.DataFrame, pd.DataFrame, str]:
+    """A discharge whose final grains and arch are kept (Fig. 1), its contact forces (force
+    chains), and how it ended: "clog" (a blocking arch, grains over the centre), "collapse"
+    (nothing left on x = 0) or "stopped" (grains over the centre, no arch found)."""
     from .export import frame_of
 
-    pile = read_pile(bank, pile_id=pile_id)
+    pile_id = pile.pile_id
     final = {}
     r = discharge(
         pile,
@@ -180,7 +180,8 @@ def discharge_snapshot(
         make_discharge({**protocol, "detect_arch": True}),
         on_check=lambda sim, floor: final.update(sim=sim, floor=floor),  # the same scene, to its end
     )
-    write_table(contact_segments(frame_of(final["sim"], final["floor"], with_arch=False)), contacts_out)
+    contacts = contact_segments(frame_of(final["sim"], final["floor"], with_arch=False))
+    outcome = "collapse" if r.centre_height == 0.0 else ("clog" if r.arch is not None else "stopped")
     g = r.grains.copy()
     g["in_arch"] = g["grain"].isin(r.arch if r.arch is not None else [])
     g.attrs = {}
@@ -201,7 +202,68 @@ def discharge_snapshot(
                 }
             ]
         )
-    write_table(df, out)
+    return df, contacts, outcome
+
+
+def fig1_pile(
+    banks: Sequence[str],
+    pile_id: int | None,
+    candidates: int,
+    widths: Sequence[float],
+    outcomes: Sequence[str],
+    physics: dict,
+    protocol: dict,
+    out: str,
+    grain_outs: Sequence[str],
+    contact_outs: Sequence[str],
+) -> None:
+    """Fig. 1's pile, chosen by rule: the first candidate whose discharges end as ``outcomes``
+    (or the given ``pile_id``); writes the choice, how often candidates match, and its snapshots."""
+    from scipy.stats import binomtest
+
+    bank = [p for path in banks for p in read_bank(path)]
+    ids = [pile_id] if pile_id is not None else list(range(candidates))
+    seen, chosen, best = {}, None, (-1, None)
+    for k in ids:
+        pile = next(p for p in bank if p.pile_id == k)
+        shots = [snapshot(pile, float(w), physics, protocol) for w in widths]
+        seen[k] = [s[2] for s in shots]
+        score = sum(a == b for a, b in zip(seen[k], outcomes))
+        if pile_id is None and score == len(widths) and chosen is None:
+            chosen = (k, shots)
+        if score > best[0]:
+            best = (score, (k, shots))
+        log.info("Fig. 1 candidate pile %d: %s", k, ", ".join(f"w={w:g} {o}" for w, o in zip(widths, seen[k])))
+    matched = chosen is not None or pile_id is not None
+    k, shots = chosen or best[1]
+    matches = sum(all(a == b for a, b in zip(v, outcomes)) for v in seen.values())
+    interval = binomtest(matches, len(seen)).proportion_ci(0.95, method="wilson")
+    rule = (
+        f"pile {pile_id} as configured"
+        if pile_id is not None
+        else f"the first of piles 0..{candidates - 1} whose discharges end as {list(outcomes)}"
+        + ("" if chosen else "; none did, so the pile matching most widths is shown")
+    )
+    for (grains, contacts, _), g_out, c_out in zip(shots, grain_outs, contact_outs):
+        write_table(grains, g_out)
+        write_table(contacts, c_out)
+    write_json(
+        {
+            "L": float(bank[0].length),
+            "pile_id": int(k),
+            "rule": rule,
+            "matched": bool(matched),
+            "widths": [float(w) for w in widths],
+            "wanted": list(outcomes),
+            "outcomes": {str(p): v for p, v in seen.items()},
+            "candidates": len(seen),
+            "matches": int(matches),
+            "match_share": matches / len(seen),
+            "match_share_lo": float(interval.low),
+            "match_share_hi": float(interval.high),
+        },
+        out,
+    )
 
 
 def concat_tables(inputs: Sequence[str], out: str) -> None:
@@ -229,6 +291,54 @@ def heights(discharges: Sequence[str], replicates: int, confidence: float, seed:
         for length, r in reps.items()
     ]
     write_table(pd.concat(rows, ignore_index=True), out_reps)
+
+
+def regimes(
+    discharges: Sequence[str], replicates: int, confidence: float, seed: int, out: str, out_boundaries: str
+) -> None:
+    """The avalanche regime of every (L, w), the collapse probability, and the boundaries w1(L), w2(L)."""
+    from .analysis import regimes as rg
+
+    per_width, per_length = rg.regimes(read_tables(discharges), replicates, confidence, seed)
+    write_table(per_width, out)
+    write_csv(per_length, out_boundaries)
+
+
+def paper_comparison(
+    paper_values: str,
+    banks: Sequence[str],
+    discharges: Sequence[str],
+    height_table: str,
+    sigma_table: str,
+    peak_table: str,
+    critical_json: str,
+    boundaries: str,
+    replicates: int,
+    confidence: float,
+    seed: int,
+    out_csv: str,
+    out_md: str,
+) -> None:
+    """Every number the paper reports against ours (results/paper_comparison.csv and .md)."""
+    from .analysis import comparison
+    from .io import read_yaml
+
+    paper = read_yaml(paper_values)
+    table = comparison.paper_comparison(
+        paper,
+        read_tables(banks),
+        read_tables(discharges),
+        read_table(height_table),
+        read_table(sigma_table),
+        read_table(peak_table),
+        read_json(critical_json),
+        pd.read_csv(boundaries),
+        replicates,
+        confidence,
+        seed,
+    )
+    write_csv(table, out_csv)
+    write_text(comparison.comparison_markdown(table, paper, confidence), out_md)
 
 
 def peaks(
@@ -268,6 +378,7 @@ def peaks(
                 "fit_w_lo": f.w_lo,
                 "fit_w_hi": f.w_hi,
                 "ok": c.ok,
+                "flag": c.flag,
                 "bootstrap_ok_fraction": c.ok_fraction,
             }
         )
@@ -319,6 +430,7 @@ def summary(bank_tables: Sequence[str], peak_table: str, critical_json: str, out
                 "w_c_hi": None if pk is None else pk["w_c_hi"],
                 "peak_chi2_per_dof": None if pk is None else pk["chi2_per_dof"],
                 "peak_fit_ok": None if pk is None else bool(pk["ok"]),
+                "peak_flag": None if pk is None else pk["flag"],
             }
         )
     table = pd.DataFrame(rows)
@@ -340,7 +452,11 @@ def summary(bank_tables: Sequence[str], peak_table: str, critical_json: str, out
                 f"{r['peak_chi2_per_dof']:.2f} (linear fit) |"
             )
         else:
-            wc = f"{r['w_c']:.3f} [{r['w_c_lo']:.3f}, {r['w_c_hi']:.3f}]" if r["peak_fit_ok"] else "no peak fitted"
+            wc = (
+                f"{r['w_c']:.3f} [{r['w_c_lo']:.3f}, {r['w_c_hi']:.3f}]"
+                if r["peak_fit_ok"]
+                else "not a w_c: " + (r["peak_flag"] or "no peak fitted")
+            )
             lines.append(
                 f"| {r['L']:g} | {int(r['piles'])} | {r['N_mean']:.1f} ± {r['N_sd']:.1f} | {wc} | "
                 f"{r['peak_chi2_per_dof']:.2f} |"
@@ -464,6 +580,19 @@ def verification_dt_observables(
     vp.dt_observables(table, figure_outputs)
 
 
+def verification_pile_count(
+    lengths: Sequence[float], piles: Sequence[int], seed: int, paper_values: str, out_csv: str, out_md: str
+) -> None:
+    """N_L under each named open choice of the deposition protocol, paired with the default piles."""
+    from .io import read_yaml
+    from .verification.pile_count import pile_count_markdown, pile_count_study
+
+    table = pile_count_study(lengths, piles, seed=seed)
+    paper = {float(e["L"]): float(e["value"]) for e in read_yaml(paper_values)["grains_per_pile"]}
+    write_csv(table, out_csv)
+    write_text(pile_count_markdown(table, paper), out_md)
+
+
 def verification_figures(work_precision: str, statistical: str, piles: str, outputs: Sequence[str]) -> None:
     from .plots import verification as vp
 
@@ -474,10 +603,22 @@ def verification_figures(work_precision: str, statistical: str, piles: str, outp
 
 
 # ---------------------------------------------------------------------- figures and the record of the run
-def fig1(bank: str, pile_id: int, snapshot_tables: Sequence[str], outputs: Sequence[str], style: dict) -> None:
+def _chosen_pile(banks: Sequence[str], choice: str):
+    """Fig. 1's pile: the one its choice file names, from whichever bank chunk holds it."""
+    wanted = read_json(choice)["pile_id"]
+    for path in banks:
+        for p in read_bank(path):
+            if p.pile_id == wanted:
+                return p
+    raise ValueError(f"{choice} names pile {wanted}, which none of {list(banks)} holds")
+
+
+def fig1(
+    banks: Sequence[str], choice: str, snapshot_tables: Sequence[str], outputs: Sequence[str], style: dict
+) -> None:
     from .plots import figures
 
-    pile = read_pile(bank, pile_id=pile_id)
+    pile = _chosen_pile(banks, choice)
     snapshots = []
     for path in snapshot_tables:
         s = read_table(path)
@@ -496,23 +637,41 @@ def fig1(bank: str, pile_id: int, snapshot_tables: Sequence[str], outputs: Seque
 
 
 def fig1_forces(
-    bank: str, pile_id: int, contact_tables: Sequence[str], widths: Sequence[float], outputs: Sequence[str], style: dict
+    banks: Sequence[str],
+    choice: str,
+    contact_tables: Sequence[str],
+    widths: Sequence[float],
+    outputs: Sequence[str],
+    style: dict,
 ) -> None:
     """Force chains of Fig. 1's piles: the bank pile at rest, then after each discharge."""
     from .export import pile_frame
     from .plots import figures
 
-    pile = read_pile(bank, pile_id=pile_id)
+    pile = _chosen_pile(banks, choice)
     panels = [(f"(a) L = {pile.length:g}, before discharge", contact_segments(pile_frame(pile)), 0.0)]
     for k, (path, w) in enumerate(zip(contact_tables, widths)):
         panels.append((f"({chr(98 + k)}) after the discharge at w = {w:g}", read_table(path), float(w)))
     figures.force_chains(pile.length, panels, outputs, style)
 
 
-def fig2(cdf_table: str, length: float, widths: Sequence[float] | None, outputs: Sequence[str], style: dict) -> None:
+def fig2(
+    cdf_table: str,
+    regime_table: str,
+    length: float,
+    widths: Sequence[float] | None,
+    outputs: Sequence[str],
+    style: dict,
+) -> None:
     from .plots import figures
 
-    figures.fig2(read_table(cdf_table), length, widths, outputs, style)
+    figures.fig2(read_table(cdf_table), length, widths, outputs, style, read_table(regime_table))
+
+
+def collapse_probability(regime_table: str, outputs: Sequence[str], style: dict) -> None:
+    from .plots import figures
+
+    figures.collapse_probability(read_table(regime_table), outputs, style)
 
 
 def fig3(height_table: str, outputs: Sequence[str], style: dict) -> None:

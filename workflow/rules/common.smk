@@ -27,8 +27,19 @@ VERIFY = RESOLVED["verification"]
 KERNELS = "results/kernels.json"
 KERNEL_HASH = kernel_hash()
 FIGURES = expand(
-    "figures/fig{n}.{ext}", n=["1", "1_forces", "2", "3", "4", "5"], ext=["pdf", "png"]
+    "figures/{name}.{ext}",
+    name=[
+        "fig1",
+        "fig1_forces",
+        "fig2",
+        "fig3",
+        "fig4",
+        "fig5",
+        "collapse_probability",
+    ],
+    ext=["pdf", "png"],
 )
+COMPARISON = ["results/paper_comparison.csv", "results/paper_comparison.md"]
 
 
 wildcard_constraints:
@@ -99,3 +110,28 @@ def fig1_widths():
 def bank_chunk_of_pile(length, pile_id):
     size = config["chunk_size"]
     return f"results/L{length}/piles/chunk{int(pile_id) // size}.parquet"
+
+
+def fig1_piles():
+    """The bank piles Fig. 1 may show: the configured one, or the candidates of its rule."""
+    given = FIGS["fig1"]["pile"]
+    available = piles_for(config, float(figure_length("fig1")))
+    return (
+        [given]
+        if given is not None
+        else list(range(min(FIGS["fig1"]["candidates"], available)))
+    )
+
+
+def fig1_banks(wildcards=None):
+    """The bank chunks holding Fig. 1's candidate piles, in order."""
+    length = figure_length("fig1")
+    return sorted({bank_chunk_of_pile(length, k) for k in fig1_piles()})
+
+
+def fig1_snapshots(kind=""):
+    """The snapshot tables of Fig. 1's pile, one per width ("_contacts": its contact forces)."""
+    return [
+        f"results/L{figure_length('fig1')}/fig1/w{w}{kind}.parquet"
+        for w in fig1_widths()
+    ]

@@ -34,21 +34,26 @@ rule discharge_table:
         "../scripts/concat_tables.py"
 
 
-rule discharge_snapshot:
+# Fig. 1's pile: the candidates' discharges at the figure's widths, the first pile
+# that ends as the paper's panels do, and its snapshots (grains, arch, contact forces).
+rule discharge_fig1_pile:
     input:
         kernels=KERNELS,
-        bank=lambda wc: bank_chunk_of_pile(wc.L, FIGS["fig1"]["pile"]),
+        banks=fig1_banks,
     output:
-        grains="results/L{L}/snapshots/w{w}.parquet",
-        contacts="results/L{L}/snapshots/w{w}_contacts.parquet",
+        choice=f"results/L{figure_length('fig1')}/fig1/pile.json",
+        grains=fig1_snapshots(),
+        contacts=fig1_snapshots("_contacts"),
     log:
-        "logs/discharge/L{L}_snapshot_w{w}.log",
+        "logs/discharge/fig1_pile.log",
     benchmark:
-        "benchmarks/discharge/L{L}_snapshot_w{w}.tsv"
+        "benchmarks/discharge/fig1_pile.tsv"
     params:
         pile_id=FIGS["fig1"]["pile"],
-        w=lambda wc: float(wc.w),
+        candidates=len(fig1_piles()),
+        widths=[float(w) for w in fig1_widths()],
+        outcomes=FIGS["fig1"]["outcomes"],
         physics=PHYSICS,
         protocol=DISCHARGE,
     script:
-        "../scripts/snapshot.py"
+        "../scripts/fig1_pile.py"

@@ -4,12 +4,9 @@
 
 rule figures_fig1:
     input:
-        bank=lambda wc: bank_chunk_of_pile(figure_length("fig1"), FIGS["fig1"]["pile"]),
-        snapshots=lambda wc: expand(
-            "results/L{L}/snapshots/w{w}.parquet",
-            L=figure_length("fig1"),
-            w=fig1_widths(),
-        ),
+        banks=fig1_banks,
+        choice=rules.discharge_fig1_pile.output.choice,
+        snapshots=rules.discharge_fig1_pile.output.grains,
     output:
         pdf=report("figures/fig1.pdf", caption="../report/fig1.rst", category="Figures"),
         png="figures/fig1.png",
@@ -18,7 +15,6 @@ rule figures_fig1:
     benchmark:
         "benchmarks/figures/fig1.tsv"
     params:
-        pile_id=FIGS["fig1"]["pile"],
         style=FIGS["fig1"]["style"],
     script:
         "../scripts/fig1.py"
@@ -26,12 +22,9 @@ rule figures_fig1:
 
 rule figures_fig1_forces:
     input:
-        bank=lambda wc: bank_chunk_of_pile(figure_length("fig1"), FIGS["fig1"]["pile"]),
-        contacts=lambda wc: expand(
-            "results/L{L}/snapshots/w{w}_contacts.parquet",
-            L=figure_length("fig1"),
-            w=fig1_widths(),
-        ),
+        banks=fig1_banks,
+        choice=rules.discharge_fig1_pile.output.choice,
+        contacts=rules.discharge_fig1_pile.output.contacts,
     output:
         pdf=report(
             "figures/fig1_forces.pdf",
@@ -44,7 +37,6 @@ rule figures_fig1_forces:
     benchmark:
         "benchmarks/figures/fig1_forces.tsv"
     params:
-        pile_id=FIGS["fig1"]["pile"],
         widths=[float(w) for w in fig1_widths()],
         style=FIGS["fig1"]["style"],
     script:
@@ -53,7 +45,8 @@ rule figures_fig1_forces:
 
 rule figures_fig2:
     input:
-        "results/statistics/avalanche_cdf.parquet",
+        cdf="results/statistics/avalanche_cdf.parquet",
+        regimes="results/statistics/regimes.parquet",
     output:
         pdf=report("figures/fig2.pdf", caption="../report/fig2.rst", category="Figures"),
         png="figures/fig2.png",
@@ -67,6 +60,26 @@ rule figures_fig2:
         style=FIGS["fig2"]["style"],
     script:
         "../scripts/fig2.py"
+
+
+rule figures_collapse_probability:
+    input:
+        "results/statistics/regimes.parquet",
+    output:
+        pdf=report(
+            "figures/collapse_probability.pdf",
+            caption="../report/collapse_probability.rst",
+            category="Figures",
+        ),
+        png="figures/collapse_probability.png",
+    log:
+        "logs/figures/collapse_probability.log",
+    benchmark:
+        "benchmarks/figures/collapse_probability.tsv"
+    params:
+        style=FIGS["fig2"]["style"],
+    script:
+        "../scripts/collapse_probability.py"
 
 
 rule figures_fig3:

@@ -1,4 +1,4 @@
-# Stage 3: F(s), <h>/L and sigma_h/L with bootstrap intervals, peak fits -> w_c(L),
+# Stage 3: F(s) and its regimes, <h>/L and sigma_h/L with bootstrap intervals, peak fits -> w_c(L),
 # the finite-size extrapolation -> w_c(inf), and the summary table.
 
 
@@ -31,6 +31,24 @@ rule statistics_heights:
         seed=config["seed"],
     script:
         "../scripts/heights.py"
+
+
+rule statistics_regimes:
+    input:
+        expand("results/L{L}/discharges.parquet", L=LENGTHS),
+    output:
+        table="results/statistics/regimes.parquet",
+        boundaries="results/statistics/regime_boundaries.csv",
+    log:
+        "logs/statistics/regimes.log",
+    benchmark:
+        "benchmarks/statistics/regimes.tsv"
+    params:
+        replicates=STATS["bootstrap"],
+        confidence=STATS["confidence"],
+        seed=config["seed"],
+    script:
+        "../scripts/regimes.py"
 
 
 rule statistics_peaks:

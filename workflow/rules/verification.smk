@@ -188,8 +188,28 @@ rule verification_figures:
         "../scripts/verification_figures.py"
 
 
+rule verification_pile_count:
+    input:
+        kernels=KERNELS,
+        paper=paper_values_path(),
+    output:
+        csv=report("results/verification/pile_count.csv", category="Verification"),
+        md="results/verification/pile_count.md",
+    log:
+        "logs/verification/pile_count.log",
+    benchmark:
+        "benchmarks/verification/pile_count.tsv"
+    params:
+        lengths=VERIFY["pile_count_lengths"],
+        piles=VERIFY["pile_count_piles"],
+        seed=config["seed"],
+    script:
+        "../scripts/verification_pile_count.py"
+
+
 rule verification:
     input:
+        rules.verification_pile_count.output,
         rules.verification_figures.output,
         rules.verification_stability.output,
         rules.verification_extreme_cases.output,

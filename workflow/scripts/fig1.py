@@ -3,4 +3,4 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     p, i = snakemake.params, snakemake.input
-    pipeline.fig1(i.bank, p.pile_id, list(i.snapshots), list(snakemake.output), p.style)
+    pipeline.fig1(list(i.banks), i.choice, list(i.snapshots), list(snakemake.output), p.style)

@@ -3,4 +3,4 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     p, i = snakemake.params, snakemake.input
-    pipeline.fig1_forces(i.bank, p.pile_id, list(i.contacts), p.widths, list(snakemake.output), p.style)
+    pipeline.fig1_forces(list(i.banks), i.choice, list(i.contacts), p.widths, list(snakemake.output), p.style)

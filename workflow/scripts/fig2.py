@@ -2,5 +2,5 @@
 from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
-    p = snakemake.params
-    pipeline.fig2(snakemake.input[0], p.length, p.widths, list(snakemake.output), p.style)
+    p, i = snakemake.params, snakemake.input
+    pipeline.fig2(i.cdf, i.regimes, p.length, p.widths, list(snakemake.output), p.style)

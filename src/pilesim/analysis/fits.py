@@ -76,8 +76,9 @@ def fit_peak(w, sigma, sigma_err=None, model: str = PEAK_MODEL, window: float | 
     k = int(np.argmax(sigma))
     span = float(w.max() - w.min())
     step = float(np.min(np.diff(np.unique(w)))) if w.size > 1 else 1.0
-    p0 = [sigma[k] - np.min(sigma), w[k], max(span / 8, step), float(np.min(sigma))]
-    lower = [0.0, w.min(), 0.25 * step, -np.inf]
+    # base >= 0 as well as amplitude >= 0: a fluctuation is never negative, nor is its fitted curve
+    p0 = [sigma[k] - np.min(sigma), w[k], max(span / 8, step), max(float(np.min(sigma)), 0.0)]
+    lower = [0.0, w.min(), 0.25 * step, 0.0]
     upper = [np.inf, w.max(), span, np.inf]
     try:
         with warnings.catch_warnings():
@@ -124,10 +125,11 @@ class CriticalWidth:
     lo: float  # percentile interval (NaN with fewer than 20 successful replicates)
     hi: float
     se: float  # standard deviation of the successful replicates (NaN with fewer than 2)
+    flag: str = ""  # why this fit is not a w_c (empty: it is one)
 
     @property
     def ok(self) -> bool:
-        return bool(self.fit.ok and np.isfinite(self.lo))
+        return bool(self.fit.ok and np.isfinite(self.lo) and not self.flag)
 
     @property
     def ok_fraction(self) -> float:
@@ -151,7 +153,31 @@ def critical_width(
     alpha = 0.5 * (1 - confidence)
     lo, hi = np.quantile(good, [alpha, 1 - alpha]) if good.size >= 20 else (np.nan, np.nan)
     se = float(np.std(good, ddof=1)) if good.size > 1 else np.nan
-    return CriticalWidth(f, centres, float(lo), float(hi), se)
+    return CriticalWidth(f, centres, float(lo), float(hi), se, peak_flag(w, sigma, f, float(lo), float(hi)))
+
+
+def peak_flag(w, sigma, fit: PeakFit, lo: float, hi: float) -> str:
+    """Why a peak fit is not a w_c, or "" when it is one.
+
+    A fitted centre more than one grid step from the sampled maximum of sigma(w) sits where sigma
+    has no peak (e.g. on the flat clogging side, when the window reaches past a noisy maximum);
+    a bootstrap interval wider than the fitted window means the data do not locate the peak.
+    """
+    if not fit.ok:
+        return "no peak inside the fitted range"
+    if not np.isfinite(lo):
+        return "fewer than 20 bootstrap replicates gave a peak"
+    w = np.asarray(w, float)
+    sigma = np.asarray(sigma, float)
+    good = np.isfinite(sigma)
+    w, sigma = w[good], sigma[good]
+    step = float(np.min(np.diff(np.unique(w)))) if w.size > 1 else 1.0
+    top = float(w[int(np.argmax(sigma))])
+    if abs(fit.centre - top) > step + 1e-9:
+        return f"centre {fit.centre:.2f} is more than one step ({step:g}) from the sampled maximum at w = {top:g}"
+    if hi - lo > fit.w_hi - fit.w_lo + 1e-9:
+        return f"interval [{lo:.2f}, {hi:.2f}] is wider than the fitted window [{fit.w_lo:g}, {fit.w_hi:g}]"
+    return ""
 
 
 @dataclass

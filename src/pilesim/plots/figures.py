@@ -150,8 +150,20 @@ def force_chains(length: float, panels: list[tuple[str, pd.DataFrame, float]], o
         save(fig, outputs)
 
 
-def fig2(cdf: pd.DataFrame, length: float, widths: Sequence[float] | None, outputs, style: dict | None = None) -> None:
-    """Semi-log F(s) = P(S >= s) at one L for several w."""
+def fig2(
+    cdf: pd.DataFrame,
+    length: float,
+    widths: Sequence[float] | None,
+    outputs,
+    style: dict | None = None,
+    regimes: pd.DataFrame | None = None,
+) -> None:
+    """Semi-log F(s) = P(S >= s) at one L for several w; the legend names each curve's regime."""
+    short = {"one exponential": "1 exp.", "two scales": "2 scales", "one large scale": "1 large"}
+    named = {}
+    if regimes is not None:
+        r = regimes[regimes["L"] == length]
+        named = {round(float(w), 6): short.get(x, x) for w, x in zip(r["w"], r["regime"])}
     with plt.rc_context({**STYLE, **(style or {})}):
         fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, 2.6))
         d = cdf[cdf["L"] == length]
@@ -160,7 +172,9 @@ def fig2(cdf: pd.DataFrame, length: float, widths: Sequence[float] | None, outpu
         colours = plt.cm.viridis(np.linspace(0, 0.9, len(chosen)))
         for w, c in zip(chosen, colours):
             part = d[(d["w"] == w) & (d["F"] > 0)]
-            ax.step(part["s"], part["F"], where="post", color=c, label=f"w = {w:g}")
+            regime = named.get(round(float(w), 6))
+            label = f"w = {w:g}" + (f" ({regime})" if regime else "")
+            ax.step(part["s"], part["F"], where="post", color=c, label=label)
         ax.set_yscale("log")
         ax.set_xlabel(r"avalanche size $s$")
         ax.set_ylabel(r"$F(s) = P(S \geq s)$")
@@ -189,6 +203,19 @@ def _per_length(ax, table, column, lo, hi, label):
     return dict(zip(lengths, colours))
 
 
+def collapse_probability(regimes: pd.DataFrame, outputs, style: dict | None = None) -> None:
+    """P(h = 0), the share of discharges that empty the centre, against w for every L."""
+    with plt.rc_context({**STYLE, **(style or {})}):
+        fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, 2.6))
+        colours = _per_length(ax, regimes, "collapse_probability", "collapse_lo", "collapse_hi", r"$P(h = 0)$")
+        for length, c in colours.items():
+            t = regimes[regimes["L"] == length].sort_values("w")
+            ax.plot(t["w"], t["collapse_probability"], color=c, lw=0.7)
+        ax.set_ylim(-0.03, 1.03)
+        ax.legend(frameon=False)
+        save(fig, outputs)
+
+
 def fig3(heights: pd.DataFrame, outputs, style: dict | None = None) -> None:
     """<h>/L against w for every L."""
     with plt.rc_context({**STYLE, **(style or {})}):
@@ -207,7 +234,7 @@ def fig4(heights: pd.DataFrame, peaks: pd.DataFrame, outputs, style: dict | None
         fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, 2.6))
         colours = _per_length(ax, heights, "sigma_h_over_L", "sigma_lo", "sigma_hi", r"$\sigma_h / L$")
         for _, p in peaks.iterrows():
-            if not p["ok"]:
+            if not np.isfinite(p["amplitude"]):
                 continue
             c = colours.get(p["L"], "k")
             # the curve is drawn where it was fitted
@@ -222,6 +249,9 @@ def fig4(heights: pd.DataFrame, peaks: pd.DataFrame, outputs, style: dict | None
                 p["fit_w_lo"],
                 p["fit_w_hi"],
             )
+            if not p["ok"]:  # a flagged fit (not a w_c): drawn dashed, without its centre
+                ax.plot(*fit.curve_grid(), color=c, lw=0.6, ls="--")
+                continue
             ax.plot(*fit.curve_grid(), color=c, lw=0.9)
             ax.axvline(p["w_c"], color=c, lw=0.5, ls=":")
         ax.legend(frameon=False)

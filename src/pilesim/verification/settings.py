@@ -14,7 +14,9 @@ class VerificationSettings:
     ``stop_rule_*``: the lengths, piles per length and neighbourhood margins of
     the stop-rule study (at every width of the study's grid); ``dt_*``: the
     lengths, piles per length and steps (fractions of the stability bound, the
-    finest is the reference) of the time-step study of every observable."""
+    finest is the reference) of the time-step study of every observable;
+    ``pile_count_*``: the lengths and piles per length of the pile-count study
+    (N under each open choice of the deposition protocol)."""
 
     length: float = 25.0
     piles: int = 8
@@ -30,6 +32,8 @@ class VerificationSettings:
     dt_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
     dt_piles: tuple[int, ...] = (32, 32, 6)
     dt_safeties: tuple[float, ...] = (0.04, 0.08, 0.16, 0.24, 0.32, 0.48)
+    pile_count_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
+    pile_count_piles: tuple[int, ...] = (16, 8, 4)
 
 
 DEFAULTS = VerificationSettings()

@@ -1,0 +1,13 @@
+# Between the default and the paper: the paper's width grid (step 0.2) and all five of its
+# sizes, with a few hundred piles at L <= 75 and tens beyond -- sized for a 16-core
+# workstation overnight:  snakemake --cores 16 --configfile config/midsize.yaml
+# Its predicted cost:     python -m pilesim.cost --configfile config/midsize.yaml --cores 16
+# Everything not written here takes the package default (results/config_used.yaml).
+lengths: [25, 50, 75, 100, 125]
+widths: {min: 1.0, max: 7.0, step: 0.2}
+piles: {25: 600, 50: 400, 75: 300, 100: 60, 125: 30}
+chunk_size: 10
+seed: 2010
+figures:
+  fig1: {length: 75}
+  fig2: {length: 75, widths: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}

@@ -1,0 +1,112 @@
+"""The pile-count gap: which of the deposition protocol's open choices move N, and by how much.
+
+Each named choice changes one value of the protocol or the physics away from the default and
+deposits the same piles (the same random streams: seed, L and pile id) again, so that the change
+in N is measured pile by pile (paired differences, much tighter than two independent means).
+Release height and layer size are given per L (as fractions of L) because the paper states them
+that way.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pandas as pd
+
+from ..deposition import DepositionProtocol, deposit
+from ..equilibrium import EquilibriumCriteria
+from ..params import Params
+
+# name -> (what it changes, in words; a function L -> (params overrides, deposition overrides))
+CHOICES: dict[str, tuple[str, object]] = {
+    "default": ("the protocol as in docs/model.md", lambda L: ({}, {})),
+    "release_half_L": ("layers released at y = L/2, not L", lambda L: ({}, {"release_height": 0.5 * L})),
+    "release_2L": ("layers released at y = 2 L", lambda L: ({}, {"release_height": 2.0 * L})),
+    "layer_quarter_floor": (
+        "a layer covers a quarter of the floor (L/4 grains)",
+        lambda L: ({}, {"grains_per_layer": max(1, round(L / 4))}),
+    ),
+    "layer_whole_floor": (
+        "a layer covers the whole floor (0.9 L grains)",
+        lambda L: ({}, {"grains_per_layer": max(1, round(0.9 * L))}),
+    ),
+    "rain_half_rate": (
+        "one layer every 2/f (half the rain rate)",
+        lambda L: ({}, {"layer_interval": 2.0 * math.sqrt(2.1)}),
+    ),
+    "rain_double_rate": (
+        "one layer every 1/(2f) (twice the rain rate)",
+        lambda L: ({}, {"layer_interval": 0.5 * math.sqrt(2.1)}),
+    ),
+    "rain_stop_strict": ("rain stops at a 0.5 % plateau, not 2 %", lambda L: ({}, {"stationary_tolerance": 0.005})),
+    "rain_stop_loose": ("rain stops at a 10 % plateau", lambda L: ({}, {"stationary_tolerance": 0.10})),
+    "short_wait": (
+        "recorded at a 1000x looser equilibrium (a short wait)",
+        lambda L: ({}, {"equilibrium": dataclasses.asdict(EquilibriumCriteria().scaled(1000.0))}),
+    ),
+    "removal_shallow": ("grains leave at y < -0.5, not -1.05", lambda L: ({"removal_depth": 0.5}, {})),
+    "removal_deep": ("grains leave at y < -5", lambda L: ({"removal_depth": 5.0}, {})),
+    "clip_tensile": ("tensile normal force clipped, F_n = max(F_n, 0)", lambda L: ({"clip_tensile": True}, {})),
+    "sizes_narrow": ("diameters uniform in [0.99, 1.01]", lambda L: ({"diameter_min": 0.99, "diameter_max": 1.01}, {})),
+    "sizes_wide": ("diameters uniform in [0.8, 1.2]", lambda L: ({"diameter_min": 0.8, "diameter_max": 1.2}, {})),
+}
+
+
+def deposit_counts(length: float, piles: int, choice: str, seed: int) -> list[int]:
+    """N of piles 0..piles-1 at L deposited under one named choice."""
+    _, overrides = CHOICES[choice]
+    physics, protocol = overrides(float(length))
+    params = Params.from_dict(physics)
+    prot = DepositionProtocol.from_dict(protocol)
+    return [deposit(float(length), seed, params, prot, pile_id=k).n for k in range(piles)]
+
+
+def pile_count_study(lengths, piles, choices=None, seed: int = 2010) -> pd.DataFrame:
+    """One row per (choice, L): mean N, its standard error, and the paired shift from the default."""
+    choices = list(choices or CHOICES)
+    if "default" not in choices:
+        choices = ["default", *choices]
+    rows = []
+    for length, n_piles in zip(lengths, piles):
+        base = np.array(deposit_counts(length, n_piles, "default", seed), float)
+        for choice in choices:
+            n = base if choice == "default" else np.array(deposit_counts(length, n_piles, choice, seed), float)
+            shift = n - base
+            se_shift = float(np.std(shift, ddof=1) / np.sqrt(n.size)) if n.size > 1 else float("nan")
+            rows.append(
+                {
+                    "choice": choice,
+                    "what": CHOICES[choice][0],
+                    "L": float(length),
+                    "piles": int(n.size),
+                    "N_mean": float(n.mean()),
+                    "N_se": float(np.std(n, ddof=1) / np.sqrt(n.size)) if n.size > 1 else float("nan"),
+                    "shift": float(shift.mean()),
+                    "shift_se": se_shift,
+                    "shift_percent": float(100.0 * shift.mean() / base.mean()),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def pile_count_markdown(table: pd.DataFrame, paper: dict[float, float] | None = None) -> str:
+    """The README table: N_L under each choice, with the paired shift from the default."""
+    lengths = sorted(table["L"].unique())
+    head = "| choice | " + " | ".join(f"N{length:g} (shift)" for length in lengths) + " |"
+    lines = [head, "|---|" + "---|" * len(lengths)]
+    if paper:
+        lines.append("| paper | " + " | ".join(f"{paper.get(length, float('nan')):g}" for length in lengths) + " |")
+    for choice, g in table.groupby("choice", sort=False):
+        cells = []
+        for length in lengths:
+            r = g[g["L"] == length].iloc[0]
+            if choice == "default":
+                cells.append(f"{r['N_mean']:.1f} ± {r['N_se']:.1f}")
+            else:
+                cells.append(
+                    f"{r['N_mean']:.1f} ({r['shift']:+.1f} ± {r['shift_se']:.1f}, {r['shift_percent']:+.0f} %)"
+                )
+        lines.append(f"| {choice}: {g['what'].iloc[0]} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,184 @@
+"""The comparison with the paper on hand-made statistics with known answers, and the peak-fit flags."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pilesim.analysis import comparison as cmp
+from pilesim.analysis import fits, statistics
+from pilesim.io import paper_values_path, read_yaml
+
+PAPER = read_yaml(paper_values_path())
+
+
+def test_the_paper_file_holds_every_reported_number_with_its_citation():
+    assert "Magalh" in PAPER["citation"] and "Phys. Rev. E" in PAPER["citation"]
+    assert [e["L"] for e in PAPER["grains_per_pile"]] == [25, 50, 75, 100, 125]
+    assert {e["name"] for e in PAPER["regime_boundaries"]} == {"w1", "w2"}
+    assert PAPER["critical_width_infinity"]["value"] == 5.0
+    assert {e["name"] for e in PAPER["statements"]} == {
+        "mean_height_steepens",
+        "peak_moves_right",
+        "critical_width_grows",
+    }
+
+
+def test_paper_errors_are_read_as_stated():
+    assert cmp.paper_se({"error": 10.0, "error_kind": "spread", "samples": 100}) == pytest.approx(1.0)
+    assert cmp.paper_se({"error": 0.1, "error_kind": "resolution"}) == pytest.approx(0.2 / math.sqrt(12))
+    assert cmp.paper_se({"error": 0.1, "error_kind": "standard_error"}) == 0.1
+    with pytest.raises(ValueError, match="error_kind"):
+        cmp.paper_se({"error": 1.0, "error_kind": "guess"})
+
+
+def synthetic_discharges(seed=0):
+    """Two sizes whose <h>/L drops over a band that narrows with L, and whose sigma_h peak moves right."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    for length, centre, band in ((25.0, 2.0, 2.0), (50.0, 3.0, 0.5)):
+        for pile in range(60):
+            drop = centre + band * (rng.random() - 0.5)  # this pile collapses above w = drop
+            for w in np.arange(1.0, 6.01, 0.25):
+                h = 0.0 if w > drop else 0.3 * length * (1 + 0.05 * rng.standard_normal())
+                rows.append(
+                    {
+                        "L": length,
+                        "w": round(w, 4),
+                        "pile_id": pile,
+                        "avalanche_size": 0 if h > 0 else 100,
+                        "centre_height": h,
+                        "centre_height_over_L": h / length,
+                    }
+                )
+    return pd.DataFrame(rows)
+
+
+@pytest.fixture(scope="module")
+def table():
+    d = synthetic_discharges()
+    heights, reps = statistics.height_statistics(d, replicates=200, seed=1)
+    sigma = pd.concat(
+        [
+            pd.DataFrame(
+                {
+                    "L": L,
+                    "replicate": np.repeat(np.arange(r.shape[0]), r.shape[1]),
+                    "w": np.tile(heights[heights["L"] == L]["w"].to_numpy(), r.shape[0]),
+                    "sigma_h_over_L": r.ravel(),
+                }
+            )
+            for L, r in reps.items()
+        ]
+    )
+    banks = pd.DataFrame({"L": [25.0] * 4 + [50.0] * 4, "N": [30, 32, 30, 32, 400, 410, 400, 410]})
+    boundaries = pd.DataFrame(
+        [
+            {"L": 75.0, "piles": 100, "split": 50.0, "grid_step": 0.2, "w1": 2.9, "w1_lo": 2.9, "w1_hi": 2.9}
+            | {"w2": np.nan, "w2_lo": np.nan, "w2_hi": np.nan}
+        ]
+    )
+    peaks = pd.DataFrame([{"L": 25.0, "ok": True, "flag": ""}, {"L": 50.0, "ok": False, "flag": "a reason"}])
+    critical = {
+        "ok": True,
+        "lengths_used": [25.0, 50.0],
+        "w_c_inf": 5.1,
+        "w_c_inf_lo": 4.9,
+        "w_c_inf_hi": 5.3,
+        "slope": -60.0,
+        "slope_se": 5.0,
+    }
+    return cmp.paper_comparison(PAPER, banks, d, heights, sigma, peaks, critical, boundaries, replicates=200)
+
+
+def row(table, start, length=None):
+    t = table[table["quantity"].str.startswith(start)]
+    if length is not None:
+        t = t[t["L"] == length]
+    assert len(t) == 1
+    return t.iloc[0]
+
+
+def test_grains_per_pile_verdicts(table):
+    n25 = row(table, "N", 25.0)
+    # mean 31 = the paper's; se 0.577 ours, 0.1 the paper's (10 / sqrt(10 000))
+    assert n25["ours"] == 31.0 and n25["z"] == pytest.approx(0.0) and n25["verdict"] == cmp.AGREES
+    n50 = row(table, "N", 50.0)
+    se = np.std([400, 410, 400, 410], ddof=1) / 2
+    assert n50["z"] == pytest.approx((405 - 190) / math.hypot(se, 30 / 100)) and n50["verdict"] == cmp.DIFFERS
+    for length in (75.0, 100.0, 125.0):
+        assert row(table, "N", length)["verdict"] == cmp.NOT_RUN
+
+
+def test_regime_boundaries_and_the_extrapolation(table):
+    w1 = row(table, "w1")
+    assert w1["ours"] == 2.9 and w1["z"] == pytest.approx(0.0) and w1["verdict"] == cmp.AGREES
+    assert w1["ours_lo"] == pytest.approx(2.8) and w1["ours_hi"] == pytest.approx(3.0)  # +- our half step
+    assert row(table, "w2")["verdict"] == cmp.NOT_RUN  # never reached on the widths run
+    wc = row(table, "w_c(inf)")
+    assert wc["z"] == pytest.approx(0.1 / math.hypot(0.2 / 1.959964, 0.1), rel=1e-4) and wc["verdict"] == cmp.AGREES
+    assert "left out: L = 50 (a reason)" in wc["note"]
+
+
+def test_the_qualitative_statements_are_measured(table):
+    steepens = row(table, "d(drop width")
+    assert steepens["ours"] < 0 and steepens["ours_hi"] < 0 and steepens["verdict"] == cmp.AGREES
+    moves = row(table, "d(w at the sigma_h maximum)")
+    assert moves["ours"] > 0 and moves["verdict"] == cmp.AGREES
+    grows = row(table, "d w_c")
+    assert grows["ours"] == -60.0 and grows["verdict"] == cmp.AGREES
+
+
+def test_a_trend_against_the_paper_differs_and_a_flat_one_is_inconclusive():
+    entry = {"name": "x", "sign": 1, "what": "grows"}
+    rng = np.random.default_rng(0)
+    assert cmp._trend_row(entry, "q", -1.0, rng.normal(-1, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.DIFFERS
+    assert cmp._trend_row(entry, "q", 0.0, rng.normal(0, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.INCONCLUSIVE
+    assert cmp._trend_row(entry, "q", 1.0, rng.normal(1, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.AGREES
+
+
+def test_the_markdown_has_a_row_per_quantity(table):
+    md = cmp.comparison_markdown(table, PAPER, 0.95)
+    assert md.count("\n| ") == len(table) + 1  # header + rows (the separator starts with "|-")
+    assert "not run at this configuration" in md and "Reference: Magalh" in md
+
+
+def test_drop_width_of_a_linear_ramp():
+    # from 1 at w = 1 to 0 at w = 3: 90 % at 1.2, 10 % at 2.8
+    w = np.linspace(1, 3, 21)
+    assert cmp.drop_width(w, 1 - (w - 1) / 2) == pytest.approx(1.6)
+    assert np.isnan(cmp.drop_width(w, np.ones_like(w)))  # no drop
+
+
+# ---------------------------------------------------------------------- peak fits (issue: negative bases, false w_c)
+def test_a_fitted_peak_never_goes_below_zero():
+    w = np.arange(1.0, 7.01, 0.5)
+    sigma = np.where(w < 3.5, 0.02, 0.0) + 0.1 * np.exp(-0.5 * ((w - 3.5) / 0.3) ** 2)  # clogged side above the drained
+    f = fits.fit_peak(w, sigma, np.full(w.size, 0.005), window=None)
+    assert f.base >= 0.0
+    assert np.all(f.curve(np.linspace(w.min(), w.max(), 400)) >= 0.0)
+
+
+def test_a_centre_away_from_the_sampled_maximum_is_flagged():
+    w = np.arange(2.5, 7.01, 0.5)
+    sigma = np.array([0.05, 0.05, 0.05, 0.05, 0.05, 0.08, 0.0, 0.0, 0.0, 0.0])  # maximum at 5.0
+    good = fits.PeakFit("gaussian", 0.05, 4.9, 0.4, 0.0, 1.0, True, 3.5, 6.5)
+    assert fits.peak_flag(w, sigma, good, 4.8, 5.0) == ""
+    wrong = fits.PeakFit("gaussian", 0.05, 2.99, 0.4, 0.0, 1.0, True, 3.5, 6.5)
+    assert "sampled maximum at w = 5" in fits.peak_flag(w, sigma, wrong, 2.98, 5.0)
+    assert "wider than the fitted window" in fits.peak_flag(w, sigma, good, 3.0, 6.9)
+    assert "no peak" in fits.peak_flag(w, sigma, fits.PeakFit("gaussian", *[np.nan] * 5, False), np.nan, np.nan)
+
+
+def test_a_flagged_fit_is_not_a_critical_width():
+    rng = np.random.default_rng(5)
+    w = np.arange(1.0, 7.01, 0.5)
+    sigma = 0.1 * np.exp(-0.5 * ((w - 4.0) / 0.5) ** 2)
+    reps = sigma + rng.normal(0, 0.003, (200, w.size))
+    c = fits.critical_width(w, sigma, np.full(w.size, 0.003), reps)
+    assert c.ok and c.flag == "" and abs(c.fit.centre - 4.0) < 0.05
+    flat = np.full(w.size, 0.05) + rng.normal(0, 0.01, w.size)  # no peak: a centre wherever the noise puts it
+    reps = flat + rng.normal(0, 0.01, (200, w.size))
+    c = fits.critical_width(w, flat, np.full(w.size, 0.01), reps)
+    assert not c.ok

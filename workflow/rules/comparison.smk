@@ -1,0 +1,33 @@
+# Stage 5: the paper, side by side -- every number it reports against ours, with a
+# verdict.  The paper's values are a versioned data file of the package (an input:
+# editing it reruns this rule alone).
+from pilesim.io import paper_values_path
+
+
+rule comparison_paper:
+    input:
+        paper=paper_values_path(),
+        banks=expand("results/L{L}/bank.parquet", L=LENGTHS),
+        discharges=expand("results/L{L}/discharges.parquet", L=LENGTHS),
+        heights="results/statistics/heights.parquet",
+        sigma="results/statistics/sigma_bootstrap.parquet",
+        peaks="results/statistics/peaks.parquet",
+        critical="results/statistics/critical_width.json",
+        boundaries="results/statistics/regime_boundaries.csv",
+    output:
+        csv="results/paper_comparison.csv",
+        md=report(
+            "results/paper_comparison.md",
+            caption="../report/paper_comparison.rst",
+            category="Summary",
+        ),
+    log:
+        "logs/comparison/paper.log",
+    benchmark:
+        "benchmarks/comparison/paper.tsv"
+    params:
+        replicates=STATS["bootstrap"],
+        confidence=STATS["confidence"],
+        seed=config["seed"],
+    script:
+        "../scripts/paper_comparison.py"
