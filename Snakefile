@@ -31,6 +31,8 @@ include: "workflow/rules/comparison.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/verification.smk"
 include: "workflow/rules/movies.smk"
+include: "workflow/rules/scenarios.smk"
+include: "workflow/rules/beyond.smk"
 
 
 # Cheap rules run where Snakemake runs, never as cluster jobs: the targets, the
@@ -56,6 +58,8 @@ localrules:
     report_config,
     verification_figures,
     verification,
+    beyond_analysis,
+    beyond,
 
 
 rule all:

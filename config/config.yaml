@@ -10,3 +10,14 @@ seed: 2010
 
 figures:
   fig2: {widths: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}
+
+# Beyond the paper (snakemake --cores 2 beyond; the default target does not run them):
+# the paper's size dispersion is the study above (d in [0.95, 1.05]); these two widen it,
+# at the same mean diameter, with half its piles.
+scenarios:
+  dispersion_20:
+    params: {diameter_min: 0.8, diameter_max: 1.2}
+    piles: {25: 32, 50: 16, 75: 16}
+  dispersion_40:
+    params: {diameter_min: 0.6, diameter_max: 1.4}
+    piles: {25: 32, 50: 16, 75: 16}

@@ -10,6 +10,18 @@ type: object
 additionalProperties: false
 required: [lengths, widths, piles, chunk_size, seed]
 properties:
+  scenarios:
+    type: object
+    description: >
+      name -> overrides of any key of this configuration (merged key by key into the study's);
+      each runs as its own copy of the workflow under scenarios/<name>/ (target: beyond)
+    additionalProperties: {type: [object, "null"]}
+  beyond:
+    type: object
+    additionalProperties: false
+    properties:
+      bootstrap: {type: integer, minimum: 0, description: "replicates of the finite-or-vanishing fits"}
+      style: {type: object, description: "matplotlib rcParams of figures/beyond/"}
   lengths:
     description: floor lengths L (in mean diameters)
     type: array

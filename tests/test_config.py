@@ -78,7 +78,7 @@ def test_every_default_has_one_source():
     r = resolve(_config())
     assert r["params"] == dict(sorted(Params().to_dict().items()))
     assert r["deposition"]["equilibrium"] == dict(sorted(dataclasses.asdict(DepositionProtocol().equilibrium).items()))
-    assert r["discharge"]["detect_arch"] is DischargeProtocol().detect_arch is False
+    assert r["discharge"]["detect_arch"] is DischargeProtocol().detect_arch is True
     assert r["statistics"] == dict(sorted(dataclasses.asdict(StatisticsSettings()).items()))
     assert r["verification"]["widths"] == list(VerificationSettings().widths)
     assert set(r["figures"]) == set(FIGURES)
@@ -113,8 +113,25 @@ def test_the_default_study_states_only_its_own_choices():
             elif base.get(key) == (list(value) if isinstance(value, tuple) else value):
                 yield f"{section}.{key}"
 
-    extra = {k: v for k, v in study.items() if k not in bare}
+    extra = {k: v for k, v in study.items() if k not in bare and k != "scenarios"}
     assert list(restated("config", extra, defaults)) == []
+    # a scenario states only what it changes
+    for name, changes in study.get("scenarios", {}).items():
+        physics = {k: v for k, v in changes.items() if k not in bare}
+        assert list(restated(f"scenarios.{name}", physics, defaults)) == []
+
+
+def test_a_scenario_is_the_study_with_its_overrides_merged_key_by_key():
+    from pilesim.config import scenario_config, scenario_names
+
+    cfg = _config(params={"kn": 2000.0}, scenarios={"wide": {"params": {"diameter_min": 0.8}, "piles": {10: 2}}})
+    s = scenario_config(cfg, "wide")
+    assert s["params"] == {"kn": 2000.0, "diameter_min": 0.8}  # merged, not replaced
+    assert s["piles"] == {10: 2} and s["lengths"] == [10] and s["scenarios"] == {}  # no nesting
+    assert cfg["params"] == {"kn": 2000.0}  # the study's own configuration is untouched
+    assert scenario_names(cfg) == ["wide"]
+    with pytest.raises(ValueError, match="scenarios.bad/name"):
+        scenario_names(_config(scenarios={"bad/name": {}}))
 
 
 def test_the_same_values_in_another_key_order_resolve_to_the_same_spelling():

@@ -89,6 +89,15 @@ class Limits:
     max_piles: int = 100_000
 
 
+@dataclass(frozen=True)
+class BeyondSettings:
+    """``snakemake beyond``: bootstrap replicates of the finite-or-vanishing fits, and the
+    matplotlib rcParams of its figures."""
+
+    bootstrap: int = 200
+    style: dict = field(default_factory=dict)
+
+
 FIGURES = {"fig1": Fig1Settings, "fig2": Fig2Settings, "fig3": FigureStyle, "fig4": FigureStyle, "fig5": FigureStyle}
 
 
@@ -174,11 +183,40 @@ def resolve(config: dict[str, Any]) -> dict[str, Any]:
     out["statistics"] = _named("statistics", _settings, StatisticsSettings, config.get("statistics"))
     out["verification"] = _named("verification", _settings, VerificationSettings, config.get("verification"))
     out["limits"] = _named("limits", _settings, Limits, config.get("limits"))
+    out["beyond"] = _named("beyond", _settings, BeyondSettings, config.get("beyond"))
     figures = config.get("figures") or {}
     out["figures"] = {
         name: _named(f"figures.{name}", _settings, cls, figures.get(name)) for name, cls in FIGURES.items()
     }
     return _plain(out)
+
+
+def _merged(base: dict, changes: dict) -> dict:
+    out = dict(base)
+    for key, value in changes.items():
+        out[key] = _merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
+
+
+def scenario_names(config: dict[str, Any]) -> list[str]:
+    """The scenarios of a configuration, sorted; refused unless each name can be a folder and a rule prefix."""
+    names = sorted((config.get("scenarios") or {}).keys())
+    for name in names:
+        if not (isinstance(name, str) and name.replace("_", "").isalnum() and name[0].isalpha()):
+            raise ValueError(
+                f"config key 'scenarios.{name}': a scenario's name must be letters, digits and '_', "
+                "starting with a letter (it names a folder and prefixes rule names)"
+            )
+    return names
+
+
+def scenario_config(config: dict[str, Any], name: str) -> dict[str, Any]:
+    """The configuration of scenario ``name``: the study's, with the scenario's overrides merged in
+    key by key, and no scenarios of its own."""
+    changes = (config.get("scenarios") or {})[name] or {}
+    merged = _merged({k: v for k, v in config.items() if k != "scenarios"}, changes)
+    merged["scenarios"] = {}
+    return merged
 
 
 def numbers_from_text(value):

@@ -34,12 +34,13 @@ DISCHARGE_EQUILIBRIUM = EquilibriumCriteria(
 @dataclass(frozen=True)
 class DischargeProtocol:
     """How a discharge is run and judged: ``equilibrium`` thresholds and cap;
-    ``detect_arch``: look for the blocking arch in the final state.  Off by
-    default, in the library as in the workflow, so that a library call costs
-    what a workflow job costs; Fig. 1 asks for it explicitly."""
+    ``detect_arch``: look for the blocking arch in the final state (its grains
+    and span go into every discharge row).  On by default, in the library as in
+    the workflow: it costs one graph search on the final contacts, within the
+    noise of a discharge's run time (README, "Arch statistics")."""
 
     equilibrium: EquilibriumCriteria = field(default_factory=lambda: DISCHARGE_EQUILIBRIUM)
-    detect_arch: bool = False
+    detect_arch: bool = True
     #: "static": stop when the whole heap is at static equilibrium; "answer": when the grains within
     #: w/2 + ``answer_margin`` of the centre are at rest (s and h are then fixed, even while the far
     #: flanks creep: results/verification/stop_rule.csv measures it)
@@ -86,6 +87,15 @@ class DischargeResult:
     wall_s: float
 
     @property
+    def arch_span(self) -> float:
+        """Horizontal extent of the blocking arch, outer edge to outer edge (NaN without one)."""
+        if self.arch is None or len(self.arch) == 0:
+            return float("nan")
+        g = self.grains.set_index("grain").loc[np.asarray(self.arch)]
+        r = 0.5 * g["d"].to_numpy()
+        return float(np.max(g["x"].to_numpy() + r) - np.min(g["x"].to_numpy() - r))
+
+    @property
     def centre_height_over_length(self) -> float:
         return self.centre_height / self.length
 
@@ -101,6 +111,7 @@ class DischargeResult:
             "centre_height_over_L": self.centre_height_over_length,
             "remaining": len(self.grains),
             "arch_size": 0 if self.arch is None else len(self.arch),
+            "arch_span": self.arch_span,
             "steps": self.steps,
             "duration": self.duration,
             "stopped_by": self.stopped_by,

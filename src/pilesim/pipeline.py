@@ -602,6 +602,15 @@ def verification_figures(work_precision: str, statistical: str, piles: str, outp
     vp.critical_width_vs_piles(pd.read_csv(piles), by_name["critical_width_vs_piles"])
 
 
+def beyond_analysis(
+    studies: dict, replicates: int, confidence: float, seed: int, out: dict, figures: dict, style: dict
+) -> None:
+    """The studies of ``snakemake beyond`` side by side (results/beyond/, figures/beyond/)."""
+    from . import beyond
+
+    beyond.write_all(studies, replicates, confidence, seed, out, figures, style)
+
+
 # ---------------------------------------------------------------------- figures and the record of the run
 def _chosen_pile(banks: Sequence[str], choice: str):
     """Fig. 1's pile: the one its choice file names, from whichever bank chunk holds it."""

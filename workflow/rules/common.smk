@@ -4,6 +4,7 @@
 from pilesim.core import kernel_hash
 from pilesim.config import (
     check_config,
+    scenario_config,
     format_length,
     format_width,
     pile_chunks,
@@ -135,3 +136,35 @@ def fig1_snapshots(kind=""):
         f"results/L{figure_length('fig1')}/fig1/w{w}{kind}.parquet"
         for w in fig1_widths()
     ]
+
+
+def study_files(study):
+    """The files of one study: the base's under results/, a scenario's under scenarios/<name>/."""
+    cfg = config if study == "base" else scenario_config(config, study)
+    root = "" if study == "base" else f"scenarios/{study}/"
+    lengths = [format_length(length) for length in cfg["lengths"]]
+    chunks = {
+        L: range(len(pile_chunks(piles_for(cfg, float(L)), cfg["chunk_size"])))
+        for L in lengths
+    }
+    return {
+        "config": f"{root}results/config_used.yaml",
+        "banks": [f"{root}results/L{L}/bank.parquet" for L in lengths],
+        "bank_chunks": [
+            f"{root}results/L{L}/piles/chunk{k}.parquet"
+            for L in lengths
+            for k in chunks[L]
+        ],
+        "discharges": [f"{root}results/L{L}/discharges.parquet" for L in lengths],
+        "peaks": f"{root}results/statistics/peaks.parquet",
+        "critical": f"{root}results/statistics/critical_width.json",
+        "heights": f"{root}results/statistics/heights.parquet",
+    }
+
+
+def all_study_files(wildcards=None):
+    files = []
+    for study in STUDIES:
+        for value in study_files(study).values():
+            files += value if isinstance(value, list) else [value]
+    return files

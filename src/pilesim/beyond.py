@@ -1,0 +1,196 @@
+"""Beyond the paper: the studies of ``snakemake beyond`` side by side.
+
+A *study* is the base configuration or one of its named scenarios; each is given here as a dict
+of its files (``banks``, ``discharges``: one per L; ``peaks``, ``critical``, ``heights``,
+``config``: the resolved configuration it ran).  The functions read them, measure, and write one
+table (and figure) per question: the critical width per study, crystalline order of the bank
+piles, finite against vanishing critical width, and the blocking arches.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+
+from .analysis import clogging, order
+from .config import make_params
+from .io import read_bank, read_json, read_table, read_tables, read_yaml, write_csv, write_text
+
+
+def _label(name: str, cfg: dict) -> str:
+    p = cfg["params"]
+    spread = 0.5 * (p["diameter_max"] - p["diameter_min"]) / (0.5 * (p["diameter_max"] + p["diameter_min"]))
+    return f"{name} (d ± {100 * spread:.0f} %)"
+
+
+def scenario_table(studies: dict[str, dict]) -> pd.DataFrame:
+    """Per study and L: the size distribution, the time step against its bound, N, w_c(L); and w_c(inf)."""
+    rows = []
+    for name, files in studies.items():
+        cfg = read_yaml(files["config"])
+        params = make_params(cfg["params"])
+        peaks = read_table(files["peaks"]).set_index("L")
+        crit = read_json(files["critical"])
+        banks = read_tables(files["banks"])
+        for length, g in banks.groupby("L"):
+            pk = peaks.loc[length] if length in peaks.index else None
+            rows.append(
+                {
+                    "study": name,
+                    "label": _label(name, cfg),
+                    "diameter_min": params.diameter_min,
+                    "diameter_max": params.diameter_max,
+                    "dt": params.time_step(),
+                    "stability_bound": params.stability_bound(),
+                    "dt_over_bound": params.time_step() / params.stability_bound(),
+                    "L": float(length),
+                    "piles": len(g),
+                    "N_mean": float(g["N"].mean()),
+                    "N_sd": float(g["N"].std(ddof=1)) if len(g) > 1 else 0.0,
+                    "w_c": np.nan if pk is None else pk["w_c"],
+                    "w_c_lo": np.nan if pk is None else pk["w_c_lo"],
+                    "w_c_hi": np.nan if pk is None else pk["w_c_hi"],
+                    "w_c_ok": False if pk is None else bool(pk["ok"]),
+                    "w_c_inf": crit.get("w_c_inf", np.nan),
+                    "w_c_inf_lo": crit.get("w_c_inf_lo", np.nan),
+                    "w_c_inf_hi": crit.get("w_c_inf_hi", np.nan),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def order_table(studies: dict[str, dict]) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """|psi_6| of every bank pile (its mean over grains) and the per-grain values at each study's largest L."""
+    piles, grains = [], []
+    for name, files in studies.items():
+        cfg = read_yaml(files["config"])
+        largest = max(float(L) for L in cfg["lengths"])
+        for path in files["bank_chunks"]:
+            for pile in read_bank(path):
+                g = pile.grains
+                p6 = order.psi6(g["x"].to_numpy(), g["y"].to_numpy(), g["d"].to_numpy())
+                piles.append(
+                    {
+                        "study": name,
+                        "label": _label(name, cfg),
+                        "L": pile.length,
+                        "pile_id": pile.pile_id,
+                        "grains": pile.n,
+                        "psi6_mean": float(np.nanmean(p6)),
+                        "ordered_share": float(np.nanmean(p6[np.isfinite(p6)] > 0.9)),
+                    }
+                )
+                if pile.length == largest:
+                    grains.append(pd.DataFrame({"study": name, "L": pile.length, "psi6": p6[np.isfinite(p6)]}))
+    return pd.DataFrame(piles), pd.concat(grains, ignore_index=True)
+
+
+def clogging_table(studies: dict[str, dict], replicates: int, confidence: float, seed: int) -> pd.DataFrame:
+    parts = []
+    for name, files in studies.items():
+        t = clogging.compare_forms(read_tables(files["discharges"]), replicates, confidence, seed)
+        t.insert(0, "study", name)
+        parts.append(t)
+    return pd.concat(parts, ignore_index=True)
+
+
+def arch_table(studies: dict[str, dict]) -> pd.DataFrame:
+    """Per study, L and w: clogged discharges, the share with a blocking arch, its grains and span."""
+    rows = []
+    for name, files in studies.items():
+        d = read_tables(files["discharges"])
+        for (length, w), g in d.groupby(["L", "w"]):
+            clogged = g[g["centre_height"] > 0]
+            arched = clogged[clogged["arch_size"] > 0]
+            span = arched["arch_span"].to_numpy(float) if "arch_span" in arched else np.zeros(0)
+            rows.append(
+                {
+                    "study": name,
+                    "L": float(length),
+                    "w": float(w),
+                    "discharges": len(g),
+                    "clogged": len(clogged),
+                    "with_arch": len(arched),
+                    "arch_grains_mean": float(arched["arch_size"].mean()) if len(arched) else np.nan,
+                    "arch_span_mean": float(np.mean(span)) if span.size else np.nan,
+                    "arch_span_sd": float(np.std(span, ddof=1)) if span.size > 1 else np.nan,
+                    "arch_span_over_w": float(np.mean(span) / w) if span.size else np.nan,
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def findings(scen: pd.DataFrame, piles: pd.DataFrame, forms: pd.DataFrame, arches: pd.DataFrame) -> str:
+    """The answers, in words, from the tables (results/beyond/findings.md)."""
+    lines = ["# Beyond the paper: findings of this model at this sample size", ""]
+    lines += [
+        "## Size dispersion and crystalline order",
+        "",
+        "| study | w_c(∞) [95 %] | mean \\|ψ₆\\| of the bank piles | Δt / bound |",
+    ]
+    lines += ["|---|---|---|---|"]
+    for study, g in scen.groupby("study", sort=False):
+        p = piles[piles["study"] == study]["psi6_mean"]
+        r = g.iloc[0]
+        lines.append(
+            f"| {r['label']} | {r['w_c_inf']:.2f} [{r['w_c_inf_lo']:.2f}, {r['w_c_inf_hi']:.2f}] | "
+            f"{p.mean():.3f} ± {p.std(ddof=1) / np.sqrt(max(len(p), 1)):.3f} ({len(p)} piles) | "
+            f"{r['dt_over_bound']:.3f} |"
+        )
+    lines += ["", "## Finite or vanishing critical width", ""]
+    lines += [
+        "| study | L | quantity | preferred | Akaike weight of the finite form | finite w_c [95 %] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for (study, length, quantity), g in forms.groupby(["study", "L", "quantity"], sort=False):
+        f = g[g["model"] == clogging.FINITE].iloc[0]
+        lines.append(
+            f"| {study} | {length:g} | {quantity} | {f['preferred']} | {f['finite_weight']:.3f} | "
+            f"{f['w_c']:.2f} [{f['w_c_lo']:.2f}, {f['w_c_hi']:.2f}] |"
+        )
+    lines += ["", "## Blocking arches", ""]
+    a = arches[arches["clogged"] > 0]
+    if len(a):
+        share = a["with_arch"].sum() / a["clogged"].sum()
+        lines.append(
+            f"{100 * share:.1f} % of {int(a['clogged'].sum())} clogged discharges stopped on a blocking arch "
+            "found by the detector."
+        )
+        span = a.dropna(subset=["arch_span_over_w"])
+        if len(span):
+            lines.append(
+                f"Its span exceeds the hole: span / w from {span['arch_span_over_w'].min():.2f} to "
+                f"{span['arch_span_over_w'].max():.2f} over the (L, w) with arches."
+            )
+    return "\n".join(lines) + "\n"
+
+
+def write_all(
+    studies: dict[str, dict],
+    replicates: int,
+    confidence: float,
+    seed: int,
+    out: dict[str, str],
+    figures: dict[str, Sequence[str]],
+    style: dict,
+) -> None:
+    from .plots import beyond as plots
+
+    scen = scenario_table(studies)
+    piles, grains = order_table(studies)
+    forms = clogging_table(studies, replicates, confidence, seed)
+    arches = arch_table(studies)
+    write_csv(scen, out["scenarios"])
+    write_csv(piles, out["order"])
+    write_csv(forms, out["clogging"])
+    write_csv(arches, out["arches"])
+    write_text(findings(scen, piles, forms, arches), out["findings"])
+    discharges = {name: read_tables(files["discharges"]) for name, files in studies.items()}
+    heights = {name: read_table(files["heights"]) for name, files in studies.items()}
+    plots.critical_width(scen, figures["critical_width"], style)
+    plots.mean_height(heights, scen, figures["mean_height"], style)
+    plots.order(grains, scen, figures["order"], style)
+    plots.clogging(discharges, forms, figures["clogging"], style)
+    plots.arches(arches, figures["arches"], style)

@@ -1,0 +1,73 @@
+"""Beyond the paper: the order parameter and the finite-or-vanishing model comparison on synthetic data."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pilesim.analysis import clogging as cl
+from pilesim.analysis import order
+
+
+def test_psi6_is_one_on_a_perfect_hexagonal_packing():
+    x, y = order.hexagonal_packing(12, 12)
+    p = order.psi6(x, y, np.ones(x.size))
+    assert np.nanmin(p) == pytest.approx(1.0, abs=1e-12)  # edge grains too: their bonds are still at 60 degrees
+    assert np.isfinite(p).all()
+
+
+def test_psi6_is_markedly_lower_on_a_random_packing():
+    rng = np.random.default_rng(0)
+    # unit disks placed at random without overlap in a box
+    pts = []
+    for _ in range(20000):  # random sequential addition: well below its jamming density
+        if len(pts) == 220:
+            break
+        c = rng.uniform(0, 20, 2)
+        if all(np.hypot(*(c - q)) >= 1.0 for q in pts):
+            pts.append(c)
+    pts = np.array(pts)
+    p = order.psi6(pts[:, 0], pts[:, 1], np.ones(len(pts)))
+    assert np.nanmean(p) < 0.6
+
+
+def test_psi6_of_a_lone_grain_is_undefined():
+    p = order.psi6([0.0, 5.0, 5.9], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0])
+    assert np.isnan(p).all()  # one neighbour is not an orientation
+
+
+def synthetic(form, piles=300, seed=1):
+    """Discharges drawn from a known <s>(w) and J(w): each pile clogs with J(w), its size geometric."""
+    rng = np.random.default_rng(seed)
+    widths = np.arange(1.0, 4.01, 0.25)
+    if form == cl.FINITE:
+        mean = cl.mean_size_model(cl.FINITE, (2.0, 4.5, 1.5), widths)
+        clog = cl.clog_probability_model(cl.FINITE, (4.5, 4.0), widths)
+    else:
+        mean = cl.mean_size_model(cl.VANISHING, (0.8, 0.35), widths)
+        clog = cl.clog_probability_model(cl.VANISHING, (3.5, 3.0), widths)
+    rows = []
+    for pile in range(piles):
+        for w, m, j in zip(widths, mean, clog):
+            clogged = rng.random() < j
+            s = rng.geometric(1.0 / (1.0 + m)) - 1 if clogged else 500
+            rows.append(
+                {"L": 50.0, "w": w, "pile_id": pile, "avalanche_size": s, "centre_height": 3.0 if clogged else 0.0}
+            )
+    return pd.DataFrame(rows)
+
+
+@pytest.mark.parametrize("form", [cl.FINITE, cl.VANISHING])
+def test_the_model_comparison_picks_the_form_the_data_were_drawn_from(form):
+    table = cl.compare_forms(synthetic(form), replicates=0)
+    for quantity in ("mean_size", "clog_probability"):
+        t = table[table["quantity"] == quantity]
+        assert set(t["preferred"]) == {form}, (quantity, t[["model", "aic", "finite_weight"]])
+        weight = t["finite_weight"].iloc[0]
+        assert (weight > 0.95) if form == cl.FINITE else (weight < 0.05)
+
+
+def test_a_finite_fit_recovers_its_critical_width_with_an_interval():
+    table = cl.compare_forms(synthetic(cl.FINITE, piles=150, seed=3), replicates=40)
+    row = table[(table["quantity"] == "clog_probability") & (table["model"] == cl.FINITE)].iloc[0]
+    assert row["w_c"] == pytest.approx(4.5, abs=0.3)
+    assert row["w_c_lo"] <= row["w_c"] <= row["w_c_hi"]
