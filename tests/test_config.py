@@ -127,7 +127,10 @@ def test_a_scenario_is_the_study_with_its_overrides_merged_key_by_key():
     cfg = _config(params={"kn": 2000.0}, scenarios={"wide": {"params": {"diameter_min": 0.8}, "piles": {10: 2}}})
     s = scenario_config(cfg, "wide")
     assert s["params"] == {"kn": 2000.0, "diameter_min": 0.8}  # merged, not replaced
-    assert s["piles"] == {10: 2} and s["lengths"] == [10] and s["scenarios"] == {}  # no nesting
+    assert s["piles"] == {"10": 2} and s["lengths"] == [10] and s["scenarios"] == {}  # no nesting
+    # the study's resolved keys are spelt as text: a scenario's number keys still replace them
+    resolved = {**cfg, "piles": {"10": 4}}
+    assert scenario_config(resolved, "wide")["piles"] == {"10": 2}
     assert cfg["params"] == {"kn": 2000.0}  # the study's own configuration is untouched
     assert scenario_names(cfg) == ["wide"]
     with pytest.raises(ValueError, match="scenarios.bad/name"):

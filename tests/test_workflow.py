@@ -119,6 +119,24 @@ def test_readme_results_section_is_generated_from_the_run(project, tmp_path):
     assert "the test run" in text and "not run at this configuration" in text and "| L | piles |" in text
 
 
+def planned_target_jobs(workdir, configfile, target):
+    out = snakemake(workdir, "-n", target, "--configfile", configfile, "--cores", "1").stdout
+    block = out.split("Job stats:")[-1] if "Job stats:" in out else ""
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", block, re.M) if m.group(1) != "total"}
+
+
+def test_adding_a_scenario_adds_only_its_own_jobs(project):
+    cfg = variant(project, "scenario", lambda c: c.setdefault("scenarios", {}).update(slippery={"params": {"mu": 0.5}}))
+    assert planned_jobs(project, cfg) == {}  # the default target: nothing reruns
+    before = planned_target_jobs(project, "config/test.yaml", "beyond")
+    after = planned_target_jobs(project, cfg, "beyond")
+    added = {rule: n for rule, n in after.items() if before.get(rule) != n}
+    assert added and set(added) - {"beyond_analysis", "beyond"} == {r for r in added if r.startswith("slippery_")}
+    assert after["slippery_deposit_chunk"] == 4 and after["slippery_discharge_chunk"] == 24
+    # the study's own jobs and the other scenarios' are the same as before
+    assert {r: n for r, n in after.items() if not r.startswith("slippery_")} == before
+
+
 def test_nothing_to_do_after_a_run(project):
     assert planned_jobs(project, "config/test.yaml") == {}
 

@@ -213,8 +213,9 @@ def scenario_names(config: dict[str, Any]) -> list[str]:
 def scenario_config(config: dict[str, Any], name: str) -> dict[str, Any]:
     """The configuration of scenario ``name``: the study's, with the scenario's overrides merged in
     key by key, and no scenarios of its own."""
-    changes = (config.get("scenarios") or {})[name] or {}
-    merged = _merged({k: v for k, v in config.items() if k != "scenarios"}, changes)
+    # one spelling of every key on both sides ({25: 32} must replace the resolved {'25': 48})
+    changes = _plain((config.get("scenarios") or {})[name] or {})
+    merged = _merged(_plain({k: v for k, v in config.items() if k != "scenarios"}), changes)
     merged["scenarios"] = {}
     return merged
 
