@@ -59,19 +59,7 @@ def synthetic_discharges(seed=0):
 def table():
     d = synthetic_discharges()
     heights, reps = statistics.height_statistics(d, replicates=200, seed=1)
-    sigma = pd.concat(
-        [
-            pd.DataFrame(
-                {
-                    "L": L,
-                    "replicate": np.repeat(np.arange(r.shape[0]), r.shape[1]),
-                    "w": np.tile(heights[heights["L"] == L]["w"].to_numpy(), r.shape[0]),
-                    "sigma_h_over_L": r.ravel(),
-                }
-            )
-            for L, r in reps.items()
-        ]
-    )
+    sigma = statistics.replicate_table(heights, reps)
     banks = pd.DataFrame({"L": [25.0] * 4 + [50.0] * 4, "N": [30, 32, 30, 32, 400, 410, 400, 410]})
     boundaries = pd.DataFrame(
         [

@@ -279,18 +279,7 @@ def heights(discharges: Sequence[str], replicates: int, confidence: float, seed:
     d = read_tables(discharges)
     table, reps = statistics.height_statistics(d, replicates, confidence, seed)
     write_table(table, out)
-    rows = [
-        pd.DataFrame(
-            {
-                "L": length,
-                "replicate": np.repeat(np.arange(r.shape[0]), r.shape[1]),
-                "w": np.tile(table[table["L"] == length]["w"].to_numpy(), r.shape[0]),
-                "sigma_h_over_L": r.ravel(),
-            }
-        )
-        for length, r in reps.items()
-    ]
-    write_table(pd.concat(rows, ignore_index=True), out_reps)
+    write_table(statistics.replicate_table(table, reps), out_reps)
 
 
 def regimes(

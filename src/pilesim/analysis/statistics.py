@@ -48,6 +48,22 @@ def height_matrix(discharges: pd.DataFrame, length: float) -> tuple[np.ndarray, 
     return table.columns.to_numpy(float), table.index.to_numpy(), table.to_numpy(float)
 
 
+def replicate_table(table: pd.DataFrame, sigma_reps: dict[float, np.ndarray]) -> pd.DataFrame:
+    """The bootstrap replicates of sigma_h/L as a long table (L, replicate, w, sigma_h_over_L)."""
+    rows = [
+        pd.DataFrame(
+            {
+                "L": length,
+                "replicate": np.repeat(np.arange(r.shape[0]), r.shape[1]),
+                "w": np.tile(table[table["L"] == length]["w"].to_numpy(), r.shape[0]),
+                "sigma_h_over_L": r.ravel(),
+            }
+        )
+        for length, r in sigma_reps.items()
+    ]
+    return pd.concat(rows, ignore_index=True)
+
+
 def height_statistics(
     discharges: pd.DataFrame, replicates: int = BOOTSTRAP_REPLICATES, confidence: float = CONFIDENCE, seed: int = 0
 ) -> tuple[pd.DataFrame, dict[float, np.ndarray]]:
