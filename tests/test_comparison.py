@@ -170,3 +170,21 @@ def test_a_flagged_fit_is_not_a_critical_width():
     reps = flat + rng.normal(0, 0.01, (200, w.size))
     c = fits.critical_width(w, flat, np.full(w.size, 0.01), reps)
     assert not c.ok
+
+
+def test_pilesim_readme_fills_both_generated_blocks(tmp_path):
+    from pilesim import cli
+
+    res = tmp_path / "results"
+    (res / "beyond").mkdir(parents=True)
+    (res / "summary.md").write_text("| L | piles |\n")
+    (res / "paper_comparison.md").write_text("| quantity | paper |\n")
+    (res / "beyond" / "findings.md").write_text("# title\n\n| study | w_c |\n")
+    readme = tmp_path / "README.md"
+    readme.write_text(f"top\n{cli.START}\nold\n{cli.END}\nmiddle\n{cli.BEYOND_START}\nold\n{cli.BEYOND_END}\nend\n")
+    assert cli.main(["readme", "--readme", str(readme), "--results", str(res), "--run", "run X"]) == 0
+    text = readme.read_text()
+    assert "old" not in text and text.count("run X") == 2 and "| study | w_c |" in text and "# title" not in text
+    assert text.startswith("top\n") and "\nmiddle\n" in text and text.endswith("end\n")
+    with pytest.raises(ValueError, match="no generated block"):
+        cli.replace_block("no markers", cli.START, cli.END, ["x"])
