@@ -71,3 +71,11 @@ def test_a_finite_fit_recovers_its_critical_width_with_an_interval():
     row = table[(table["quantity"] == "clog_probability") & (table["model"] == cl.FINITE)].iloc[0]
     assert row["w_c"] == pytest.approx(4.5, abs=0.3)
     assert row["w_c_lo"] <= row["w_c"] <= row["w_c_hi"]
+
+
+def test_a_finite_fit_whose_critical_width_runs_off_locates_none():
+    table = cl.compare_forms(synthetic(cl.FINITE), replicates=0)
+    assert table[table["model"] == cl.FINITE]["finite_w_c_located"].all()  # w_c = 4.5 within reach of w <= 4
+    assert "runs off" in cl.verdict(cl.FINITE, 0.999, located=False)
+    assert cl.verdict(cl.VANISHING, 0.3, located=True) == "vanishing form weakly preferred"
+    assert cl.verdict(cl.FINITE, 0.9999, located=True) == "finite form decisively preferred"

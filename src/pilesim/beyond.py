@@ -141,13 +141,13 @@ def findings(scen: pd.DataFrame, piles: pd.DataFrame, forms: pd.DataFrame, arche
         )
     lines += ["", "## Finite or vanishing critical width", ""]
     lines += [
-        "| study | L | quantity | preferred | Akaike weight of the finite form | finite w_c [95 %] |",
+        "| study | L | quantity | verdict | Akaike weight of the finite form | finite w_c [95 %] |",
         "|---|---|---|---|---|---|",
     ]
     for (study, length, quantity), g in forms.groupby(["study", "L", "quantity"], sort=False):
         f = g[g["model"] == clogging.FINITE].iloc[0]
         lines.append(
-            f"| {study} | {length:g} | {quantity} | {f['preferred']} | {f['finite_weight']:.3f} | "
+            f"| {study} | {length:g} | {quantity} | {f['verdict']} | {f['finite_weight']:.3f} | "
             f"{f['w_c']:.2f} [{f['w_c_lo']:.2f}, {f['w_c_hi']:.2f}] |"
         )
     lines += ["", "## Blocking arches", ""]

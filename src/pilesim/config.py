@@ -94,7 +94,7 @@ class BeyondSettings:
     """``snakemake beyond``: bootstrap replicates of the finite-or-vanishing fits, and the
     matplotlib rcParams of its figures."""
 
-    bootstrap: int = 200
+    bootstrap: int = 100
     style: dict = field(default_factory=dict)
 
 

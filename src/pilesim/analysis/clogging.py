@@ -26,6 +26,16 @@ import pandas as pd
 from scipy.optimize import minimize
 
 FINITE, VANISHING = "finite", "vanishing"
+LOCATED_WITHIN = 2.0  # a fitted finite w_c more than this beyond the widest clogging width locates nothing
+
+
+def verdict(preferred: str, weight: float, located: bool) -> str:
+    """The answer in words: which form, how strongly (Akaike weight), and whether a w_c was found."""
+    strength = max(weight, 1.0 - weight)
+    how = "decisively" if strength > 0.99 else ("clearly" if strength > 0.9 else "weakly")
+    if preferred == FINITE and not located:
+        return f"finite form {how} preferred, but its w_c runs off beyond the widths (exponential-like growth)"
+    return f"{preferred} form {how} preferred"
 
 
 def _geometric_loglik(counts, sums, mu) -> float:
@@ -65,9 +75,10 @@ def _fit(negloglik, starts):
     return best
 
 
-def fit_mean_size(w, counts, sums, model: str):
+def fit_mean_size(w, counts, sums, model: str, starts=None):
     """MLE of <s>(w) from the clogged discharges: per width ``w``, their number and the sum of their
-    sizes.  Returns (params, loglik)."""
+    sizes.  Returns (params, loglik, x): x is the optimum in the fit's own variables (a start for
+    the bootstrap replicates)."""
     w, n, s = (np.asarray(a, float) for a in (w, counts, sums))
     seen = n > 0
     w, n, s = w[seen], n[seen], s[seen]
@@ -78,13 +89,13 @@ def fit_mean_size(w, counts, sums, model: str):
         def unpack(p):
             return np.exp(p[0]), top + np.exp(p[1]), np.exp(p[2])
 
-        starts = [[np.log(mean), np.log(g), np.log(gm)] for g in (0.1, 0.5, 2.0) for gm in (0.5, 1.5, 3.0)]
+        starts = starts or [[np.log(mean), np.log(g), np.log(gm)] for g in (0.1, 0.5, 2.0) for gm in (0.5, 1.5, 3.0)]
     else:
 
         def unpack(p):
             return np.exp(p[0]), np.exp(p[1])
 
-        starts = [[np.log(mean) - c * top * top / 2, np.log(c)] for c in (0.05, 0.2, 0.8)]
+        starts = starts or [[np.log(mean) - c * top * top / 2, np.log(c)] for c in (0.05, 0.2, 0.8)]
 
     def nll(p):
         mu = mean_size_model(model, unpack(p), w)
@@ -93,12 +104,12 @@ def fit_mean_size(w, counts, sums, model: str):
         return -_geometric_loglik(n, s, mu)
 
     r = _fit(nll, starts)
-    return tuple(float(v) for v in unpack(r.x)), float(-r.fun)
+    return tuple(float(v) for v in unpack(r.x)), float(-r.fun), list(r.x)
 
 
-def fit_clog_probability(w, trials, clogs, model: str):
+def fit_clog_probability(w, trials, clogs, model: str, starts=None):
     """MLE of J(w) from, per width ``w``, the number of discharges and of clogged ones.
-    Returns (params, loglik)."""
+    Returns (params, loglik, x) as :func:`fit_mean_size`."""
     w, n, c = (np.asarray(a, float) for a in (w, trials, clogs))
     top = float(w[c > 0].max()) if (c > 0).any() else float(w.min())
 
@@ -107,21 +118,21 @@ def fit_clog_probability(w, trials, clogs, model: str):
         def unpack(p):
             return top + np.exp(p[0]), np.exp(p[1])
 
-        starts = [[np.log(g), np.log(k)] for g in (0.05, 0.5, 2.0) for k in (1.0, 3.0, 8.0)]
+        starts = starts or [[np.log(g), np.log(k)] for g in (0.05, 0.5, 2.0) for k in (1.0, 3.0, 8.0)]
     else:
 
         def unpack(p):
             return np.exp(p[0]), np.exp(p[1])
 
         mid = float(np.median(w))
-        starts = [[np.log(mid * f), np.log(k)] for f in (0.5, 1.0, 1.5) for k in (1.0, 3.0, 8.0)]
+        starts = starts or [[np.log(mid * f), np.log(k)] for f in (0.5, 1.0, 1.5) for k in (1.0, 3.0, 8.0)]
 
     def nll(p):
         j = np.clip(clog_probability_model(model, unpack(p), w), 1e-12, 1 - 1e-12)
         return -float(np.sum(c * np.log(j) + (n - c) * np.log1p(-j)))
 
     r = _fit(nll, starts)
-    return tuple(float(v) for v in unpack(r.x)), float(-r.fun)
+    return tuple(float(v) for v in unpack(r.x)), float(-r.fun), list(r.x)
 
 
 def aic(loglik: float, k: int) -> float:
@@ -142,12 +153,13 @@ PARAMS = {
 }
 
 
-def _fits(quantity, w, a, b):
+def _fits(quantity, w, a, b, starts=None):
+    """Both forms fitted; ``starts``: per model, one start (the full sample's optimum, for replicates)."""
     out = {}
     for model in (FINITE, VANISHING):
         fitter = fit_mean_size if quantity == "mean_size" else fit_clog_probability
-        params, loglik = fitter(w, a, b, model)
-        out[model] = (params, loglik, aic(loglik, len(PARAMS[(quantity, model)])))
+        params, loglik, x = fitter(w, a, b, model, None if starts is None else [starts[model]])
+        out[model] = (params, loglik, aic(loglik, len(PARAMS[(quantity, model)])), x)
     return out
 
 
@@ -180,15 +192,21 @@ def compare_forms(
             if not _usable(quantity, n.sum(0), c.sum(0)):
                 continue
             fitted = _fits(quantity, widths, a.sum(0), b.sum(0))
+            optimum = {model: f[3] for model, f in fitted.items()}
             boot = {FINITE: [], VANISHING: []}
             for pick in picks:
                 if not _usable(quantity, n[pick].sum(0), c[pick].sum(0)):
                     continue
-                for model, (params, _, _) in _fits(quantity, widths, a[pick].sum(0), b[pick].sum(0)).items():
-                    boot[model].append(params)
+                for model, f in _fits(quantity, widths, a[pick].sum(0), b[pick].sum(0), optimum).items():
+                    boot[model].append(f[0])
             weight = finite_weight(fitted[FINITE][2], fitted[VANISHING][2])
             preferred = FINITE if weight >= 0.5 else VANISHING
-            for model, (params, loglik, a_ic) in fitted.items():
+            # a finite form whose w_c runs off far beyond the widths with clogs is the w_c -> inf
+            # limit of the power law (an exponential in w): it locates no critical width
+            reach = float(widths[c.sum(0) > 0].max()) + LOCATED_WITHIN
+            wc = fitted[FINITE][0][PARAMS[(quantity, FINITE)].index("w_c")]
+            located = bool(wc <= reach)
+            for model, (params, loglik, a_ic, _) in fitted.items():
                 bt = np.array(boot[model]) if boot[model] else np.full((1, len(params)), np.nan)
                 row = {
                     "L": float(length),
@@ -200,6 +218,8 @@ def compare_forms(
                     "aic": a_ic,
                     "finite_weight": weight,
                     "preferred": preferred,
+                    "finite_w_c_located": located,
+                    "verdict": verdict(preferred, weight, located),
                 }
                 for k, name in enumerate(PARAMS[(quantity, model)]):
                     row[name] = params[k]
