@@ -52,7 +52,8 @@ def readme(argv: list[str]) -> int:
     text = results_section(text, summary, comparison, args.run)
     findings = res / "beyond" / "findings.md"
     if findings.exists() and BEYOND_START in text:  # written by snakemake beyond
-        body = findings.read_text().split("\n", 1)[1]  # its title is the README section's
+        # its title is the README section's; its sections sit one level down there
+        body = findings.read_text().split("\n", 1)[1].replace("\n## ", "\n### ")
         text = replace_block(text, BEYOND_START, BEYOND_END, [args.run, body])
     write_text(text, args.readme)
     return 0
