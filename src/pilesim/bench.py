@@ -12,6 +12,7 @@ states met along the run.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import platform
@@ -116,10 +117,9 @@ def cpu_model() -> str:
     return platform.processor() or platform.machine()
 
 
-def against(rev: str, pairs: int, steps: int, dt: float) -> dict:
-    """This tree's engine against the one at git revision ``rev``, run in turn
-    (old, new, old, new, ...) in one go, each in its own process with its
-    compile excluded: the median of each, and the median of the pairwise ratios."""
+@contextlib.contextmanager
+def _worktree(rev: str):
+    """This checkout and a temporary worktree of revision ``rev``: yields (old tree, this tree, short commits)."""
     import subprocess
     import tempfile
     from pathlib import Path
@@ -133,31 +133,38 @@ def against(rev: str, pairs: int, steps: int, dt: float) -> dict:
         old = Path(tmp) / "old"
         subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", "-q", str(old), rev], check=True)
         try:
-            commits = {}
-            for label, tree in (("old", old), ("new", repo)):
-                commits[label] = subprocess.run(
+            commits = {
+                label: subprocess.run(
                     ["git", "-C", str(tree), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
                 ).stdout.strip()
-            cmd = [
-                sys.executable,
-                "-m",
-                "pilesim.bench",
-                "--runs",
-                "1",
-                "--no-split",
-                "--steps",
-                str(steps),
-                "--dt",
-                str(dt),
-            ]
-            rates: dict[str, list[float]] = {"old": [], "new": []}
-            for _ in range(pairs):
-                for label, tree in (("old", old), ("new", repo)):
-                    env = {**os.environ, "PYTHONPATH": str(tree / "src")}
-                    out = subprocess.run(cmd, env=env, cwd=tree, capture_output=True, text=True, check=True)
-                    rates[label].append(json.loads(out.stdout)["particle_steps_per_s"])
+                for label, tree in (("old", old), ("new", repo))
+            }
+            yield old, repo, commits
         finally:
             subprocess.run(["git", "-C", str(repo), "worktree", "remove", "--force", str(old)], check=False)
+
+
+def _in_turn(cmd: list[str], old, repo, pairs: int) -> dict[str, list[dict]]:
+    """Run ``cmd`` in the old tree and in this one, in turn, ``pairs`` times; the JSON each printed."""
+    import subprocess
+
+    out: dict[str, list[dict]] = {"old": [], "new": []}
+    for _ in range(pairs):
+        for label, tree in (("old", old), ("new", repo)):
+            env = {**os.environ, "PYTHONPATH": str(tree / "src")}
+            proc = subprocess.run(cmd, env=env, cwd=tree, capture_output=True, text=True, check=True)
+            out[label].append(json.loads(proc.stdout.strip().splitlines()[-1]))
+    return out
+
+
+def against(rev: str, pairs: int, steps: int, dt: float) -> dict:
+    """This tree's engine against the one at git revision ``rev``, run in turn
+    (old, new, old, new, ...) in one go, each in its own process with its
+    compile excluded: the median of each, and the median of the pairwise ratios."""
+    cmd = [sys.executable, "-m", "pilesim.bench", "--runs", "1", "--no-split", "--steps", str(steps), "--dt", str(dt)]
+    with _worktree(rev) as (old, repo, commits):
+        runs = _in_turn(cmd, old, repo, pairs)
+    rates = {label: [r["particle_steps_per_s"] for r in rs] for label, rs in runs.items()}
     ratios = [n / o for n, o in zip(rates["new"], rates["old"])]
     return {
         "benchmark": "standard_scene_L75_w5, new against old",
@@ -177,6 +184,71 @@ def against(rev: str, pairs: int, steps: int, dt: float) -> dict:
         "pairs": pairs,
         "steps": steps,
         "dt": dt,
+        "cpu": cpu_model(),
+        "cpus": os.cpu_count(),
+    }
+
+
+# The API workload of issue 10's measure, written with the public API that every landing has
+# (deposit, discharge, default settings), so that the same text runs in an old tree and in this one.
+WORKLOAD = """
+import json, sys, time
+from pilesim import deposit, discharge
+lengths, piles, widths = json.loads(sys.argv[1])
+discharge(deposit(6.0, 0), 1.0)  # compiles or loads the cache: excluded
+t0 = time.perf_counter()
+answers = []
+for length in lengths:
+    for k in range(piles):
+        p = deposit(float(length), 2010, pile_id=k)
+        for w in widths:
+            r = discharge(p, float(w))
+            answers.append([length, k, w, int(r.avalanche_size), round(float(r.centre_height), 9)])
+print(json.dumps({"wall_s": time.perf_counter() - t0, "answers": answers}))
+"""
+
+
+def workload(lengths, piles: int, widths, rev: str | None = None, pairs: int = 3) -> dict:
+    """Deposit ``piles`` piles at each L and discharge each at every w, default settings: its wall
+    time here, or against revision ``rev`` run in turn, with whether the answers (s, h) agree."""
+    spec = json.dumps([list(lengths), int(piles), list(widths)])
+    cmd = [sys.executable, "-c", WORKLOAD, spec]
+    if rev is None:
+        import subprocess
+
+        proc = subprocess.run(cmd, capture_output=True, text=True, check=True)
+        run = json.loads(proc.stdout.strip().splitlines()[-1])
+        return {
+            "benchmark": "api_workload",
+            "spec": {"lengths": list(lengths), "piles": piles, "widths": list(widths)},
+            "wall_s": run["wall_s"],
+            "answers": len(run["answers"]),
+            "cpu": cpu_model(),
+        }
+    with _worktree(rev) as (old, repo, commits):
+        runs = _in_turn(cmd, old, repo, pairs)
+    walls = {label: [r["wall_s"] for r in rs] for label, rs in runs.items()}
+    ratios = [n / o for n, o in zip(walls["new"], walls["old"])]
+    same = sum(a == b for a, b in zip(runs["old"][0]["answers"], runs["new"][0]["answers"]))
+    return {
+        "benchmark": "api_workload, new against old",
+        "spec": {"lengths": list(lengths), "piles": piles, "widths": list(widths)},
+        "old": {
+            "revision": rev,
+            "commit": commits["old"],
+            "wall_s": statistics.median(walls["old"]),
+            "runs": walls["old"],
+        },
+        "new": {
+            "commit": commits["new"] + " (+ working tree)",
+            "wall_s": statistics.median(walls["new"]),
+            "runs": walls["new"],
+        },
+        "cost_ratio_new_over_old_median": statistics.median(ratios),
+        "cost_ratio_new_over_old_runs": ratios,
+        "answers_identical": same,
+        "answers": len(runs["new"][0]["answers"]),
+        "pairs": pairs,
         "cpu": cpu_model(),
         "cpus": os.cpu_count(),
     }
@@ -273,8 +345,18 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--lengths", type=float, nargs="+", default=[25, 50, 75, 100, 125])
     ap.add_argument("--widths", type=float, nargs="+", default=[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0])
-    ap.add_argument("--piles", type=int, default=1, help="with --discharge-split: piles per L")
+    ap.add_argument("--piles", type=int, default=1, help="with --discharge-split or --workload: piles per L")
+    ap.add_argument(
+        "--workload",
+        action="store_true",
+        help="the API workload: deposit --piles piles at each of --lengths, discharge each at every --widths "
+        "(default settings); with --against, old and new in turn",
+    )
     args = ap.parse_args(argv)
+    if args.workload:
+        json.dump(workload(args.lengths, args.piles, args.widths, args.against, args.pairs), sys.stdout)
+        sys.stdout.write("\n")
+        return 0
     if args.discharge_split:
         json.dump(discharge_split(args.lengths, args.widths, args.piles), sys.stdout)
         sys.stdout.write("\n")
