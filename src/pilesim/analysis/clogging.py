@@ -25,6 +25,8 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import minimize
 
+from .statistics import length_picks
+
 FINITE, VANISHING = "finite", "vanishing"
 LOCATED_WITHIN = 2.0  # a fitted finite w_c more than this beyond the widest clogging width locates nothing
 
@@ -185,8 +187,7 @@ def compare_forms(
     rows = []
     for length in sorted(discharges["L"].unique()):
         widths, n, c, s = pile_tables(discharges[discharges["L"] == length])
-        rng = np.random.default_rng(seed + int(round(float(length) * 1000)))
-        picks = rng.integers(0, n.shape[0], size=(replicates, n.shape[0]))
+        picks = length_picks(n.shape[0], replicates, seed, length)
         for quantity in ("mean_size", "clog_probability"):
             a, b = (c, s) if quantity == "mean_size" else (n, c)
             if not _usable(quantity, n.sum(0), c.sum(0)):

@@ -21,6 +21,8 @@ import numpy as np
 import pandas as pd
 from scipy.stats import norm
 
+from .statistics import height_matrix, length_picks
+
 NOT_RUN = "not run at this configuration"
 AGREES, DIFFERS, INCONCLUSIVE = "agrees", "differs", "inconclusive"
 
@@ -209,12 +211,9 @@ def statement_rows(
     # <h>/L steepens: the drop width, per L, on the mean curve and on pile-resampled replicates
     drops, drop_reps = [], []
     for length in lengths:
-        d = discharges[discharges["L"] == length]
-        t = d.pivot_table(index="pile_id", columns="w", values="centre_height_over_L", aggfunc="first")
-        widths, h = t.columns.to_numpy(float), t.to_numpy(float)
+        widths, _, h = height_matrix(discharges, length)
         drops.append(drop_width(widths, np.nanmean(h, axis=0)))
-        rng = np.random.default_rng(seed + int(round(length * 1000)))
-        picks = rng.integers(0, h.shape[0], size=(replicates, h.shape[0]))
+        picks = length_picks(h.shape[0], replicates, seed, length)
         drop_reps.append([drop_width(widths, np.nanmean(h[p], axis=0)) for p in picks])
     entry = entries["mean_height_steepens"]
     per = "drop width per L: " + ", ".join(f"{L:g}: {x:.2f}" for L, x in zip(lengths, drops))

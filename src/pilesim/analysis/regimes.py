@@ -23,6 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from .statistics import height_matrix, length_picks
+
 ONE_EXPONENTIAL = "one exponential"
 TWO_SCALES = "two scales"
 ONE_LARGE = "one large scale"
@@ -151,12 +153,6 @@ def _boundaries(widths, large_share_rows):
     return boundary(widths, labels, (TWO_SCALES, ONE_LARGE)), boundary(widths, labels, (ONE_LARGE,))
 
 
-def size_matrix(discharges: pd.DataFrame, length: float, column: str = "avalanche_size"):
-    d = discharges[discharges["L"] == length]
-    t = d.pivot_table(index="pile_id", columns="w", values=column, aggfunc="first")
-    return t.columns.to_numpy(float), t.to_numpy(float)
-
-
 def _interval(values, alpha):
     v = np.asarray(values, float)
     v = v[np.isfinite(v)]
@@ -174,14 +170,13 @@ def regimes(
     alpha = 0.5 * (1.0 - confidence)
     per_width, per_length = [], []
     for length in sorted(discharges["L"].unique()):
-        widths, s = size_matrix(discharges, length)
-        _, h = size_matrix(discharges, length, "centre_height")
+        widths, _, s = height_matrix(discharges, length, "avalanche_size")
+        _, _, h = height_matrix(discharges, length, "centre_height")
         model = size_model(s[np.isfinite(s)])
         seen = np.isfinite(s)
         large = np.where(seen, s >= model.split, np.nan)
         collapsed = np.where(np.isfinite(h), h == 0.0, np.nan)
-        rng = np.random.default_rng(seed + int(round(float(length) * 1000)))
-        picks = rng.integers(0, s.shape[0], size=(replicates, s.shape[0]))
+        picks = length_picks(s.shape[0], replicates, seed, length)
         share_b = np.nanmean(large[picks], axis=1)  # [replicate, width]
         collapse_b = np.nanmean(collapsed[picks], axis=1)
         share = np.nanmean(large, axis=0)

@@ -41,10 +41,19 @@ def bootstrap_pile_ids(pile_ids: np.ndarray, replicates: int, seed: int) -> np.n
     return rng.choice(pile_ids, size=(replicates, pile_ids.size), replace=True)
 
 
-def height_matrix(discharges: pd.DataFrame, length: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(widths, pile ids, h/L matrix [pile, width]) for one L; NaN where a (pile, w) is missing."""
+def length_picks(piles: int, replicates: int, seed: int, length: float) -> np.ndarray:
+    """(replicates, piles) resampled row indices of the piles at one L, from the stream of (seed, L)
+    that every bootstrap of this package uses for that L."""
+    return bootstrap_pile_ids(np.arange(piles), replicates, seed + int(round(float(length) * 1000)))
+
+
+def height_matrix(
+    discharges: pd.DataFrame, length: float, column: str = "centre_height_over_L"
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(widths, pile ids, matrix [pile, width] of ``column``, h/L by default) for one L; NaN where a
+    (pile, w) is missing."""
     d = discharges[discharges["L"] == length]
-    table = d.pivot_table(index="pile_id", columns="w", values="centre_height_over_L", aggfunc="first")
+    table = d.pivot_table(index="pile_id", columns="w", values=column, aggfunc="first")
     return table.columns.to_numpy(float), table.index.to_numpy(), table.to_numpy(float)
 
 
@@ -79,7 +88,7 @@ def height_statistics(
         widths, piles, h = height_matrix(discharges, length)
         mean = np.nanmean(h, axis=0)
         sigma = np.nanstd(h, axis=0, ddof=1) if h.shape[0] > 1 else np.zeros(h.shape[1])
-        picks = bootstrap_pile_ids(np.arange(h.shape[0]), replicates, seed + int(round(length * 1000)))
+        picks = length_picks(h.shape[0], replicates, seed, length)
         hb = h[picks]  # [replicate, pile, width]
         mean_b = np.nanmean(hb, axis=1)
         sigma_b = np.nanstd(hb, axis=1, ddof=1) if h.shape[0] > 1 else np.zeros((replicates, h.shape[1]))
