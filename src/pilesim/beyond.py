@@ -87,20 +87,20 @@ def order_table(studies: dict[str, dict]) -> tuple[pd.DataFrame, pd.DataFrame]:
     return pd.DataFrame(piles), pd.concat(grains, ignore_index=True)
 
 
-def clogging_table(studies: dict[str, dict], replicates: int, confidence: float, seed: int) -> pd.DataFrame:
+def clogging_table(discharges: dict[str, pd.DataFrame], replicates: int, confidence: float, seed: int) -> pd.DataFrame:
+    """Finite against vanishing critical width, per study (``discharges``: study -> its discharge rows)."""
     parts = []
-    for name, files in studies.items():
-        t = clogging.compare_forms(read_tables(files["discharges"]), replicates, confidence, seed)
+    for name, d in discharges.items():
+        t = clogging.compare_forms(d, replicates, confidence, seed)
         t.insert(0, "study", name)
         parts.append(t)
     return pd.concat(parts, ignore_index=True)
 
 
-def arch_table(studies: dict[str, dict]) -> pd.DataFrame:
+def arch_table(discharges: dict[str, pd.DataFrame]) -> pd.DataFrame:
     """Per study, L and w: clogged discharges, the share with a blocking arch, its grains and span."""
     rows = []
-    for name, files in studies.items():
-        d = read_tables(files["discharges"])
+    for name, d in discharges.items():
         for (length, w), g in d.groupby(["L", "w"]):
             clogged = g[g["centre_height"] > 0]
             arched = clogged[clogged["arch_size"] > 0]
@@ -178,16 +178,16 @@ def write_all(
 ) -> None:
     from .plots import beyond as plots
 
+    discharges = {name: read_tables(files["discharges"]) for name, files in studies.items()}  # read once
     scen = scenario_table(studies)
     piles, grains = order_table(studies)
-    forms = clogging_table(studies, replicates, confidence, seed)
-    arches = arch_table(studies)
+    forms = clogging_table(discharges, replicates, confidence, seed)
+    arches = arch_table(discharges)
     write_csv(scen, out["scenarios"])
     write_csv(piles, out["order"])
     write_csv(forms, out["clogging"])
     write_csv(arches, out["arches"])
     write_text(findings(scen, piles, forms, arches), out["findings"])
-    discharges = {name: read_tables(files["discharges"]) for name, files in studies.items()}
     heights = {name: read_table(files["heights"]) for name, files in studies.items()}
     plots.critical_width(scen, figures["critical_width"], style)
     plots.mean_height(heights, scen, figures["mean_height"], style)
