@@ -157,6 +157,18 @@ def _in_turn(cmd: list[str], old, repo, pairs: int) -> dict[str, list[dict]]:
     return out
 
 
+def _old_and_new(rev: str, commits: dict, values: dict[str, list[float]], key: str) -> tuple[dict, list[float]]:
+    """The two sides of a comparison in turn (median and runs of ``key``), and the new/old ratio of each pair."""
+    sides = {
+        "old": {"revision": rev, "commit": commits["old"]},
+        "new": {"commit": commits["new"] + " (+ working tree)"},
+    }
+    for label, side in sides.items():
+        side[key] = statistics.median(values[label])
+        side["runs"] = values[label]
+    return sides, [n / o for n, o in zip(values["new"], values["old"])]
+
+
 def against(rev: str, pairs: int, steps: int, dt: float) -> dict:
     """This tree's engine against the one at git revision ``rev``, run in turn
     (old, new, old, new, ...) in one go, each in its own process with its
@@ -165,20 +177,10 @@ def against(rev: str, pairs: int, steps: int, dt: float) -> dict:
     with _worktree(rev) as (old, repo, commits):
         runs = _in_turn(cmd, old, repo, pairs)
     rates = {label: [r["particle_steps_per_s"] for r in rs] for label, rs in runs.items()}
-    ratios = [n / o for n, o in zip(rates["new"], rates["old"])]
+    sides, ratios = _old_and_new(rev, commits, rates, "particle_steps_per_s")
     return {
         "benchmark": "standard_scene_L75_w5, new against old",
-        "old": {
-            "revision": rev,
-            "commit": commits["old"],
-            "particle_steps_per_s": statistics.median(rates["old"]),
-            "runs": rates["old"],
-        },
-        "new": {
-            "commit": commits["new"] + " (+ working tree)",
-            "particle_steps_per_s": statistics.median(rates["new"]),
-            "runs": rates["new"],
-        },
+        **sides,
         "ratio_new_over_old_median": statistics.median(ratios),
         "ratio_new_over_old_runs": ratios,
         "pairs": pairs,
@@ -228,22 +230,12 @@ def workload(lengths, piles: int, widths, rev: str | None = None, pairs: int = 3
     with _worktree(rev) as (old, repo, commits):
         runs = _in_turn(cmd, old, repo, pairs)
     walls = {label: [r["wall_s"] for r in rs] for label, rs in runs.items()}
-    ratios = [n / o for n, o in zip(walls["new"], walls["old"])]
+    sides, ratios = _old_and_new(rev, commits, walls, "wall_s")
     same = sum(a == b for a, b in zip(runs["old"][0]["answers"], runs["new"][0]["answers"]))
     return {
         "benchmark": "api_workload, new against old",
         "spec": {"lengths": list(lengths), "piles": piles, "widths": list(widths)},
-        "old": {
-            "revision": rev,
-            "commit": commits["old"],
-            "wall_s": statistics.median(walls["old"]),
-            "runs": walls["old"],
-        },
-        "new": {
-            "commit": commits["new"] + " (+ working tree)",
-            "wall_s": statistics.median(walls["new"]),
-            "runs": walls["new"],
-        },
+        **sides,
         "cost_ratio_new_over_old_median": statistics.median(ratios),
         "cost_ratio_new_over_old_runs": ratios,
         "answers_identical": same,
