@@ -76,6 +76,11 @@ class DepositionProtocol:
         return protocol_from_dict(cls, values)
 
 
+def default_layer_interval(params: Params) -> float:
+    """1/f = sqrt(2 d_max / g): the time a grain needs to fall one d_max from rest (docs/model.md)."""
+    return math.sqrt(2.0 * params.diameter_max / params.gravity)
+
+
 def check_index(name: str, value) -> int:
     """A seed or pile id: an integer >= 0 (1.5, True, None and -1 are refused, not rounded)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 0:
@@ -138,7 +143,7 @@ def deposit(
     rng = pile_rng(seed, length, pile_id)
     g = params.gravity
     per_layer = protocol.grains_per_layer or max(1, int(round(length / 2.0)))
-    interval = protocol.layer_interval or math.sqrt(2.0 * params.diameter_max / g)
+    interval = protocol.layer_interval or default_layer_interval(params)
     height = protocol.release_height or float(length)
     max_layers = protocol.max_layers or int(math.ceil(4 * length))
     floor = Floor(length)

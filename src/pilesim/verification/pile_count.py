@@ -10,12 +10,11 @@ that way.
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 import pandas as pd
 
-from ..deposition import DepositionProtocol, deposit
+from ..deposition import DepositionProtocol, default_layer_interval, deposit
 from ..equilibrium import EquilibriumCriteria
 from ..params import Params
 
@@ -34,11 +33,11 @@ CHOICES: dict[str, tuple[str, object]] = {
     ),
     "rain_half_rate": (
         "one layer every 2/f (half the rain rate)",
-        lambda L: ({}, {"layer_interval": 2.0 * math.sqrt(2.1)}),
+        lambda L: ({}, {"layer_interval": 2.0 * default_layer_interval(Params())}),
     ),
     "rain_double_rate": (
         "one layer every 1/(2f) (twice the rain rate)",
-        lambda L: ({}, {"layer_interval": 0.5 * math.sqrt(2.1)}),
+        lambda L: ({}, {"layer_interval": 0.5 * default_layer_interval(Params())}),
     ),
     "rain_stop_strict": ("rain stops at a 0.5 % plateau, not 2 %", lambda L: ({}, {"stationary_tolerance": 0.005})),
     "rain_stop_loose": ("rain stops at a 10 % plateau", lambda L: ({}, {"stationary_tolerance": 0.10})),
