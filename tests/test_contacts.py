@@ -112,3 +112,23 @@ def test_no_tangential_work_without_friction():
         sim.run(1.0)
         assert np.all(sim.spins == [2.0, 0.0])  # no torque was ever applied
         assert np.all(sim.contacts()["pair_spring"] == 0.0)
+
+
+@pytest.mark.parametrize("zeta", [0.0, 1.0])
+def test_peak_overlap_of_a_head_on_impact_is_the_analytic_one(zeta):
+    # delta(t) of the linear spring-dashpot at approach speed v0, omega0 = sqrt(kn / m_eff):
+    # elastic: v0 sin(omega0 t) / omega0, peak v0 / omega0; critical: v0 t exp(-omega0 t), peak v0 / (e omega0)
+    v0 = 3.0
+    omega0 = math.sqrt(1000.0 / M_EFF)
+    expected = v0 / omega0 if zeta == 0.0 else v0 / (math.e * omega0)
+    p = _params(zeta)
+    sim = Simulation(
+        [[-0.5 - 1e-9, 0.0], [0.5 + 1e-9, 0.0]], [1.0, 1.0], velocities=[[0.5 * v0, 0], [-0.5 * v0, 0]], params=p
+    )
+    sim.run(3 * T_C)
+    # sampled at step ends, the peak is missed by at most (omega0 dt)^2 / 2 of itself; the dashpot
+    # sees half-step velocities, a first-order error of order zeta omega0 dt (as for the restitution)
+    tol = (omega0 * sim.dt) ** 2 + zeta * omega0 * sim.dt
+    assert sim.peak_overlap == pytest.approx(expected, rel=tol)
+    sim.reset_peak_overlap()
+    assert sim.peak_overlap == 0.0

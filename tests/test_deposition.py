@@ -107,3 +107,11 @@ def test_deposit_without_gravity_is_refused():
 
     with pytest.raises(ValueError, match="gravity > 0"):
         deposit(5.0, 1, Params(gravity=0.0))
+
+
+def test_the_worst_rain_impact_of_the_paper_fits_inside_the_overlap_guard():
+    # L = 125, pile 10: the second layer lands at 15.8 d/t on grains resting on the floor and a
+    # grain is squeezed by 0.255 of a diameter (it stopped the run under the old 0.25 guard); a lone
+    # head-on impact at that speed on a grain held fixed would reach v0 / (e omega0) = 0.18 only
+    pile = deposit(125.0, 2010, protocol=DepositionProtocol(max_layers=3, min_layers=3), pile_id=10)
+    assert 0.25 < pile.meta["peak_overlap"] < Params().max_overlap < 0.3

@@ -212,6 +212,7 @@ def deposit(
         "left_over_sides": sim.left_over_sides,
         "n": sim.n,
         "free_fall_steps_skipped": float(skipped[0]),
+        "peak_overlap": sim.peak_overlap,
         "grain_steps": sim.grain_steps,
     }
     pile = Pile.from_simulation(sim, meta)

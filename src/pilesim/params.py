@@ -24,8 +24,12 @@ class Params:
     stiffest mode), ``skin`` of the Verlet list (in d), ``max_overlap`` (an
     overlap beyond this fraction of the larger diameter of the pair (on the
     floor: of the mobile grain, so both paths agree) stops the run with
-    StabilityError; grains raining from y = L = 125 reach about 0.17 on
-    impact, hence 0.25), ``removal_depth`` (a grain whose centre falls below
+    StabilityError; the worst impacts of the paper's rain are those of the
+    second and third layers at L = 125 (15.8 d/t from y = 125 onto a grain
+    backed by the floor, or by a grain backed by it): 0.215 median, 0.255 at
+    most over 48 piles, at most 0.19 once the heap is thicker
+    (``Simulation.peak_overlap``, ``Pile.meta["peak_overlap"]``); hence 0.29,
+    just inside the floor window's 0.3), ``removal_depth`` (a grain whose centre falls below
     y = -removal_depth has left the system).
     """
 
@@ -40,7 +44,7 @@ class Params:
     dt: float | None = None
     dt_safety: float = 0.08
     skin: float = 0.3
-    max_overlap: float = 0.25
+    max_overlap: float = 0.29
     removal_depth: float = 1.05
 
     def __post_init__(self) -> None:

@@ -497,6 +497,15 @@ class Simulation:
         """(Fx, Fy) exerted by the grains on the floor at the last force evaluation."""
         return float(self._run.info_f[FloatInfo.FLOOR_X]), float(self._run.info_f[FloatInfo.FLOOR_Y])
 
+    @property
+    def peak_overlap(self) -> float:
+        """The largest overlap of any contact since the scene began (or the last reset), as a
+        fraction of the larger diameter of the pair: how close the run came to ``Params.max_overlap``."""
+        return float(self._run.info_f[FloatInfo.PEAK_OVERLAP])
+
+    def reset_peak_overlap(self) -> None:
+        self._run.info_f[FloatInfo.PEAK_OVERLAP] = 0.0
+
     def neighbour_pairs(self) -> set[tuple[int, int]]:
         """The (i, j) pairs of the Verlet list, current indices, i < j."""
         v = self._verlet

@@ -33,6 +33,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
     sliding = 0
     floor_fx = 0.0
     floor_fy = 0.0
+    peak = info_f[FloatInfo.PEAK_OVERLAP]
     for i in range(n):
         fx[i] = 0.0
         fy[i] = -m[i] * gravity
@@ -61,7 +62,10 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                 continue
             r = math.sqrt(r2)
             overlap = rsum - r
-            if overlap > max_overlap * max(di, dj) or r == 0.0:
+            scale = max(di, dj)
+            if overlap > peak * scale:
+                peak = overlap / scale  # rare: only a new maximum divides
+            if overlap > max_overlap * scale or r == 0.0:
                 info_i[IntInfo.BAD_I] = i
                 info_i[IntInfo.BAD_J] = j
                 info_f[FloatInfo.BAD_OVERLAP] = overlap
@@ -130,6 +134,8 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                             continue
                         r = math.sqrt(r2)
                         overlap = reach - r
+                        if overlap > peak * di:
+                            peak = overlap / di
                         if overlap > max_overlap * di:
                             info_i[IntInfo.BAD_I] = i
                             info_i[IntInfo.BAD_J] = -1
@@ -167,4 +173,5 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
     info_i[IntInfo.SLIDING] = sliding
     info_f[FloatInfo.FLOOR_X] = floor_fx
     info_f[FloatInfo.FLOOR_Y] = floor_fy
+    info_f[FloatInfo.PEAK_OVERLAP] = peak
     return Status.OK

@@ -60,6 +60,7 @@ class FloatInfo(IntEnum):
     FLOOR_X = 0  # force of the grains on the floor, x
     FLOOR_Y = 1  # and y
     BAD_OVERLAP = 2  # the refused overlap
+    PEAK_OVERLAP = 3  # largest overlap so far, as a fraction of the larger diameter (a running maximum)
 
 
 class Grains(NamedTuple):
