@@ -104,66 +104,58 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                     window_spring[i, s] = 0.0
                 window_start[i] = -1
                 reach = ri + floor_radius
-                # the window spans the present sites actually touched (a grain in
-                # the hole has removed sites within its reach)
+                # one pass over the candidate sites: the window starts at the first present site
+                # actually touched (a grain in the hole has removed sites within its reach)
                 first = -1
-                last = -2
+                gamma_floor = 0.0
                 for k in range(kmin, kmax + 1):
-                    if floor_present[k] != 0:
-                        dx = xi - (x_left + k * spacing)
-                        if dx * dx + yi * yi < reach * reach:
-                            if first < 0:
-                                first = k
-                            last = k
-                kmin = first
-                kmax = last
-                if kmax >= kmin:
-                    if kmax - kmin + 1 > FLOOR_WINDOW:
+                    if floor_present[k] == 0:
+                        continue
+                    dx = xi - (x_left + k * spacing)
+                    r2 = dx * dx + yi * yi
+                    if r2 >= reach * reach:
+                        continue
+                    if first < 0:
+                        first = k
+                        window_start[i] = k
+                        gamma_floor = gamma_coef * math.sqrt(m[i])
+                    elif k - first + 1 > FLOOR_WINDOW:
                         info_i[IntInfo.BAD_I] = i
                         info_i[IntInfo.BAD_J] = -1
                         info_f[FloatInfo.BAD_OVERLAP] = reach - abs(yi)
                         return Status.OVERLAP
-                    window_start[i] = kmin
-                    gamma_floor = gamma_coef * math.sqrt(m[i])
-                    for k in range(kmin, kmax + 1):
-                        if floor_present[k] == 0:
-                            continue
-                        dx = xi - (x_left + k * spacing)
-                        r2 = dx * dx + yi * yi
-                        if r2 >= reach * reach:
-                            continue
-                        r = math.sqrt(r2)
-                        overlap = reach - r
-                        if overlap > peak * di:
-                            peak = overlap / di
-                        if overlap > max_overlap * di:
-                            info_i[IntInfo.BAD_I] = i
-                            info_i[IntInfo.BAD_J] = -1
-                            info_f[FloatInfo.BAD_OVERLAP] = overlap
-                            return Status.OVERLAP
-                        inv_r = 1.0 / r
-                        nx = dx * inv_r
-                        ny = yi * inv_r
-                        fn = normal_force(overlap, vxi * nx + vyi * ny, kn, gamma_floor, clip_tensile)
-                        px = fn * nx
-                        py = fn * ny
-                        if friction:
-                            slot = k - old_start
-                            s_old = 0.0
-                            if old_start >= 0 and slot >= 0 and slot < FLOOR_WINDOW:
-                                s_old = scratch[slot]
-                            v_slide = -vxi * ny + vyi * nx - ri * omi
-                            f, slid = tangential_spring(s_old, v_slide, kt, dt, mu, fn)
-                            window_spring[i, k - kmin] = f
-                            sliding += slid
-                            px -= f * ny
-                            py += f * nx
-                            tqi -= ri * f
-                        contacts += 1
-                        fxi += px
-                        fyi += py
-                        floor_fx -= px
-                        floor_fy -= py
+                    r = math.sqrt(r2)
+                    overlap = reach - r
+                    if overlap > peak * di:
+                        peak = overlap / di
+                    if overlap > max_overlap * di:
+                        info_i[IntInfo.BAD_I] = i
+                        info_i[IntInfo.BAD_J] = -1
+                        info_f[FloatInfo.BAD_OVERLAP] = overlap
+                        return Status.OVERLAP
+                    inv_r = 1.0 / r
+                    nx = dx * inv_r
+                    ny = yi * inv_r
+                    fn = normal_force(overlap, vxi * nx + vyi * ny, kn, gamma_floor, clip_tensile)
+                    px = fn * nx
+                    py = fn * ny
+                    if friction:
+                        slot = k - old_start
+                        s_old = 0.0
+                        if old_start >= 0 and slot >= 0 and slot < FLOOR_WINDOW:
+                            s_old = scratch[slot]
+                        v_slide = -vxi * ny + vyi * nx - ri * omi
+                        f, slid = tangential_spring(s_old, v_slide, kt, dt, mu, fn)
+                        window_spring[i, k - first] = f
+                        sliding += slid
+                        px -= f * ny
+                        py += f * nx
+                        tqi -= ri * f
+                    contacts += 1
+                    fxi += px
+                    fyi += py
+                    floor_fx -= px
+                    floor_fy -= py
 
         fx[i] += fxi
         fy[i] += fyi
