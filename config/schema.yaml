@@ -82,6 +82,7 @@ properties:
       insert_margin: {type: number, minimum: 0}
       insert_interval: {type: number, exclusiveMinimum: 0}
       simulate_free_fall: {type: boolean}
+      relax_dt_safety: {type: [number, "null"], exclusiveMinimum: 0, exclusiveMaximum: 1}
       equilibrium: {$ref: "#/$defs/equilibrium"}
   discharge:
     description: pilesim.discharge.DischargeProtocol
@@ -91,6 +92,7 @@ properties:
       detect_arch: {type: boolean}
       stop: {enum: [static, answer], description: "static: the whole heap at rest; answer: the hole's neighbourhood"}
       answer_margin: {type: number, minimum: 0}
+      dt_safety: {type: [number, "null"], exclusiveMinimum: 0, exclusiveMaximum: 1}
       equilibrium: {$ref: "#/$defs/equilibrium"}
   statistics:
     type: object
@@ -124,6 +126,7 @@ properties:
       pile_count_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
       pile_count_piles: {type: array, items: {type: integer, minimum: 2}}
       dt_safeties: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
+      dt_stage_safeties: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
   limits:
     description: >
       sane upper bounds that stop a mistyped value before it runs for days or

@@ -24,5 +24,6 @@ verification:
   dt_lengths: [10]
   dt_piles: [3]
   dt_safeties: [0.04, 0.16]
+  dt_stage_safeties: [0.04, 0.16]
   pile_count_lengths: [10]
   pile_count_piles: [2]

@@ -109,3 +109,25 @@ def test_the_stop_rule_study_measures_the_candidate_inside_the_strict_run():
 def test_an_unknown_stop_rule_is_refused():
     with pytest.raises(ValueError, match="stop must be 'static' or 'answer'"):
         DischargeProtocol(stop="soon")
+
+
+def test_the_discharge_time_step_is_its_own_and_the_pile_keeps_its_own(pile):
+    from pilesim.discharge import discharge_params
+
+    bank = Params.from_dict(pile.meta["params"])
+    assert discharge_params(pile, None, DischargeProtocol(dt_safety=None)) == bank
+    own = discharge_params(pile, None, DischargeProtocol(dt_safety=0.16))
+    assert own.dt_safety == 0.16 and own.time_step() == pytest.approx(2 * bank.time_step())
+    # an explicit step wins over any safety factor, as everywhere
+    explicit = discharge_params(pile, Params(dt=1e-3), DischargeProtocol(dt_safety=0.16))
+    assert explicit.time_step() == 1e-3
+    coarse = discharge(pile, 3.0, protocol=DischargeProtocol(dt_safety=0.16))
+    fine = discharge(pile, 3.0, protocol=DischargeProtocol(dt_safety=0.08))
+    # twice the step: about half the steps for the same physical duration
+    assert 0.3 < coarse.steps / fine.steps < 0.7
+
+
+@pytest.mark.parametrize("bad", [0.0, 1.0, -0.1, float("nan"), True])
+def test_a_discharge_time_step_outside_the_bound_is_refused(bad):
+    with pytest.raises(ValueError, match="dt_safety must be None or in"):
+        DischargeProtocol(dt_safety=bad)

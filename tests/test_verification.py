@@ -90,3 +90,41 @@ def test_dt_observables_compares_every_observable_with_the_finest_step():
     v = verdict(t).set_index("dt_safety")
     assert bool(v.loc[0.9, "unstable"]) and not bool(v.loc[0.04, "unstable"])
     assert "overlaps" in t[t["observable"] == "stable"]["unstable"].iloc[0]
+
+
+def test_a_discharge_step_study_discharges_one_bank_at_every_step_paired():
+    from pilesim.verification.dt_observables import discharge_dt_observables, verdict
+
+    t = discharge_dt_observables({10.0: 4}, [1.0, 3.0, 5.0], (0.04, 0.16), seed=2, replicates=50)
+    ref = t[t["dt_safety"] == 0.04]
+    assert set(ref["observable"]) == {"mean_h_over_L", "sigma_h_over_L", "F(s)", "w_c"}
+    assert ref["indistinguishable"].all() and (ref["z"].fillna(0.0) == 0.0).all()
+    fs = t[t["observable"] == "F(s)"]
+    # w = 1 is below every grain: nothing flows at any step, so s is the same everywhere
+    assert (fs[fs["w"] == 1.0]["identical_s"] == 1.0).all()
+    coarse, fine = (t[t["dt_safety"] == s]["cpu_s_per_discharge"].iloc[0] for s in (0.16, 0.04))
+    assert coarse < fine  # four times the step costs less
+    assert set(verdict(t)["dt_safety"]) == {0.04, 0.16}
+
+
+def test_a_relaxation_step_study_relaxes_the_same_rain_at_every_step():
+    from pilesim.verification.dt_observables import relaxation_dt_observables, verdict
+
+    t = relaxation_dt_observables({10.0: 4}, (0.08, 0.16), seed=2, replicates=50)
+    assert set(t["observable"]) == {"N", "mean_h_over_L", "sigma_h_over_L", "F(N)"}
+    ref = t[t["dt_safety"] == 0.08]
+    assert ref["indistinguishable"].all()
+    assert (t["cpu_s_per_pile"] > 0).all()
+    assert len(verdict(t, "cpu_s_per_pile")) == 2
+
+
+def test_the_relaxation_keeps_the_rain_bit_identical():
+    # the rain ends in the same state whatever the relaxation's step: only what follows differs
+    from pilesim.deposition import DepositionProtocol, deposit
+
+    base = deposit(10.0, 3, protocol=DepositionProtocol(min_layers=3, max_layers=4))
+    other = deposit(10.0, 3, protocol=DepositionProtocol(min_layers=3, max_layers=4, relax_dt_safety=0.16))
+    assert base.meta["rain_steps"] == other.meta["rain_steps"] and base.meta["rain_dt"] == other.meta["rain_dt"]
+    assert base.meta["heap_counts"] == other.meta["heap_counts"]
+    assert other.meta["dt"] == pytest.approx(2 * base.meta["dt"])
+    assert base.meta["equilibrium"] and other.meta["equilibrium"]

@@ -205,6 +205,8 @@ def test_verification_target_writes_its_tables_and_figures(project):
         "leaves_out",
         "stop_rule",
         "dt_observables",
+        "dt_discharge",
+        "dt_relaxation",
     ):
         assert (out / f"{name}.csv").stat().st_size > 100
     for name in ("work_precision", "statistical_accuracy", "critical_width_vs_piles"):
@@ -216,7 +218,12 @@ def test_verification_target_writes_its_tables_and_figures(project):
 
     assert "step_saving" in (out / "stop_rule_summary.csv").read_text()
     assert "differ_by_chance_95" in (out / "dt_observables_verdict.csv").read_text()
-    assert (project / "figures" / "verification" / "dt_observables.png").stat().st_size > 1000
+    for name in ("dt_observables", "dt_discharge", "dt_relaxation"):
+        assert (project / "figures" / "verification" / f"{name}.png").stat().st_size > 1000
+    # each stage's own step: the finest is the reference, every step has its verdict
+    for stage in ("discharge", "relaxation"):
+        v = pd.read_csv(out / f"dt_{stage}_verdict.csv")
+        assert list(v["dt_safety"]) == [0.04, 0.16] and (v["observables"] > 0).all()
     stop = pd.read_csv(out / "stop_rule.csv")
     assert len(stop) == 6 and set(stop["w"]) == {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}
     assert (stop["steps_early"] <= stop["steps_strict"]).all()

@@ -40,6 +40,10 @@ class DepositionProtocol:
     this distance of the heap top; the simulation runs from event to event
     (a release, a grain coming within reach) in slices of at most
     ``insert_interval``, so that the heap top it is judged against stays fresh.
+    ``relax_dt_safety``: the time step of the relaxation after the rain, as a fraction of the
+    stability bound (None: the rain's, ``Params.dt_safety``). The rain's impacts set the packing;
+    the relaxation is a slow drain over the sides and a settling, like a discharge
+    (results/verification/dt_relaxation.csv measures what a coarser step changes).
     """
 
     grains_per_layer: int | None = None
@@ -52,6 +56,7 @@ class DepositionProtocol:
     insert_margin: float = 2.0
     insert_interval: float = 0.25
     simulate_free_fall: bool = False
+    relax_dt_safety: float | None = None
     equilibrium: EquilibriumCriteria = field(default_factory=EquilibriumCriteria)
 
     def __post_init__(self) -> None:
@@ -67,6 +72,9 @@ class DepositionProtocol:
             raise ValueError("DepositionProtocol.grains_per_layer must be >= 1")
         if not (self.insert_margin >= 0 and self.insert_interval > 0):
             raise ValueError("DepositionProtocol.insert_margin must be >= 0 and insert_interval > 0")
+        r = self.relax_dt_safety
+        if r is not None and (isinstance(r, bool) or not math.isfinite(r) or not 0 < r < 1):
+            raise ValueError(f"DepositionProtocol.relax_dt_safety must be None or in (0, 1), got {r!r}")
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -183,7 +191,9 @@ def deposit(
             horizon = min(horizon, layers * interval)
         horizon = min(horizon, _next_due(sim, pending, g, protocol))
         sim.run(max(horizon - sim.time, sim.dt))
-    rain_steps, rain_time = sim.steps_done, sim.time
+    rain_steps, rain_time, rain_dt = sim.steps_done, sim.time, sim.dt
+    if protocol.relax_dt_safety not in (None, params.dt_safety) and params.dt is None:
+        sim.set_time_step(sim.dt * protocol.relax_dt_safety / params.dt_safety)
     reached, figures = relax(sim, protocol.equilibrium)
     if not reached:
         warnings.warn(
@@ -207,6 +217,7 @@ def deposit(
         "steps": int(sim.steps_done),
         "time": float(sim.time),
         "dt": float(sim.dt),
+        "rain_dt": float(rain_dt),
         "equilibrium": bool(reached),
         "equilibrium_figures": figures,
         "left_over_sides": sim.left_over_sides,

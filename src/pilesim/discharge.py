@@ -46,6 +46,13 @@ class DischargeProtocol:
     #: flanks creep: results/verification/stop_rule.csv measures it)
     stop: str = "static"
     answer_margin: float = 3.0
+    #: the discharge's own time step as a fraction of the stability bound (None: the step of the
+    #: Params in use, i.e. the bank's). The bank's dt_safety sets the piles' structure (the spread of
+    #: their heights moves with it: results/verification/dt_observables.csv); a discharge only needs
+    #: its own observables right. One bank discharged at 0.04 ... 0.32 (32/32/8 piles at L = 25/50/75,
+    #: results/verification/dt_discharge.csv): 0.24 is the largest step at which no observable differs
+    #: from the 0.04 reference at 95 % (paired), and three times cheaper than the bank's 0.08
+    dt_safety: float | None = None
 
     def __post_init__(self) -> None:
         if self.stop not in ("static", "answer"):
@@ -54,6 +61,10 @@ class DischargeProtocol:
             raise ValueError(
                 f"DischargeProtocol.answer_margin must be a finite number >= 0, got {self.answer_margin!r}"
             )
+        if self.dt_safety is not None and (
+            isinstance(self.dt_safety, bool) or not math.isfinite(self.dt_safety) or not 0 < self.dt_safety < 1
+        ):
+            raise ValueError(f"DischargeProtocol.dt_safety must be None or in (0, 1), got {self.dt_safety!r}")
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -144,6 +155,16 @@ def _check_width(w) -> float:
     return float(w)
 
 
+def discharge_params(pile: Pile, params: Params | None, protocol: DischargeProtocol) -> Params:
+    """The Params a discharge runs with: ``params`` (None: the pile's own), with the protocol's
+    dt_safety if it sets one (an explicit ``Params.dt`` still wins, as everywhere)."""
+    if params is None:
+        params = Params.from_dict(pile.meta["params"]) if "params" in pile.meta else Params()
+    if protocol.dt_safety is not None:
+        params = params.replace(dt_safety=float(protocol.dt_safety))
+    return params
+
+
 def discharge(
     pile: Pile,
     w: float,
@@ -162,6 +183,7 @@ def discharge(
     protocol = protocol or DischargeProtocol()
     wall0 = time.perf_counter()
     floor = Floor(pile.length, hole_width=w)
+    params = discharge_params(pile, params, protocol)
     sim = restore(pile, params, floor, name=f"discharge L={pile.length:g} pile={pile.pile_id} w={w:g}")
     hook = None
     if on_check is not None:

@@ -569,6 +569,56 @@ def verification_dt_observables(
     vp.dt_observables(table, figure_outputs)
 
 
+def verification_dt_stage_length(
+    stage: str,
+    length: float,
+    piles: int,
+    widths: Sequence[float],
+    dt_safeties: Sequence[float],
+    seed: int,
+    replicates: int,
+    physics: dict,
+    deposition: dict,
+    protocol: dict,
+    out: str,
+) -> None:
+    """One stage's own time step at one L: "discharge" (one bank, its discharges at every step) or
+    "relaxation" (one rain, relaxed at every step)."""
+    from .verification.dt_observables import discharge_dt_observables, relaxation_dt_observables
+
+    lengths = {float(length): int(piles)}
+    if stage == "discharge":
+        table = discharge_dt_observables(
+            lengths,
+            widths,
+            dt_safeties,
+            int(seed),
+            int(replicates),
+            make_discharge(protocol),
+            bank_params=make_params(physics),
+        )
+    else:
+        table = relaxation_dt_observables(
+            lengths, dt_safeties, int(seed), int(replicates), make_params(physics), make_deposition(deposition)
+        )
+    _verification_table(f"dt_{stage} L={length:g}", table, out)
+
+
+def verification_dt_stage(
+    stage: str, tables: Sequence[str], out: str, verdict_out: str, figures: Sequence[str]
+) -> None:
+    """One stage's time-step study of every L: the whole table, the verdict per step, the figure."""
+    from .plots import verification as vp
+    from .verification.dt_observables import verdict
+
+    table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
+    table["unstable"] = table["unstable"].fillna("")
+    cpu = "cpu_s_per_discharge" if stage == "discharge" else "cpu_s_per_pile"
+    write_csv(table, out)
+    _verification_table(f"dt_{stage}_verdict", verdict(table, cpu), verdict_out)
+    vp.dt_observables(table, figures, cpu)
+
+
 def verification_pile_count(
     lengths: Sequence[float], piles: Sequence[int], seed: int, paper_values: str, out_csv: str, out_md: str
 ) -> None:

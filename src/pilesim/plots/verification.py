@@ -119,9 +119,9 @@ def critical_width_vs_piles(table: pd.DataFrame, outputs) -> None:
         save(fig, outputs)
 
 
-def dt_observables(table: pd.DataFrame, outputs) -> None:
+def dt_observables(table: pd.DataFrame, outputs, cpu: str = "cpu_s_per_discharge") -> None:
     """Each observable's deviation from the finest step, in units of its combined error (|z|; F(s):
-    the KS statistic's 1 - p), against the CPU time per discharge, one panel per L."""
+    the KS statistic's 1 - p), against the CPU time (per discharge, or per pile: ``cpu``), one panel per L."""
     compared = table[table["observable"] != "stable"]
     lengths = sorted(compared["L"].unique())
     with plt.rc_context(STYLE):
@@ -133,24 +133,18 @@ def dt_observables(table: pd.DataFrame, outputs) -> None:
             g = compared[compared["L"] == length]
             for obs, marker in markers.items():
                 part = g[g["observable"] == obs].dropna(subset=["z"])
-                worst = (
-                    part.assign(az=part["z"].abs())
-                    .groupby("dt_safety")
-                    .agg(az=("az", "max"), cpu=("cpu_s_per_discharge", "first"))
-                )
+                worst = part.assign(az=part["z"].abs()).groupby("dt_safety").agg(az=("az", "max"), cpu=(cpu, "first"))
                 ax.plot(worst["cpu"], worst["az"], marker=marker, ls="-", label=f"max |z| {obs.replace('_', ' ')}")
-            ks = (
-                g[g["observable"] == "F(s)"]
-                .groupby("dt_safety")
-                .agg(p=("ks_p", "min"), cpu=("cpu_s_per_discharge", "first"))
-            )
-            ax.plot(ks["cpu"], 1.959964 * (1 - ks["p"]) / 0.95, "x:", label="F(s): 1.96 (1 - min KS p)/0.95")
-            for s, r in g.groupby("dt_safety")["cpu_s_per_discharge"].first().items():
+            for dist in ("F(s)", "F(N)"):
+                ks = g[g["observable"] == dist].groupby("dt_safety").agg(p=("ks_p", "min"), cpu=(cpu, "first"))
+                if len(ks):
+                    ax.plot(ks["cpu"], 1.959964 * (1 - ks["p"]) / 0.95, "x:", label=f"{dist}: 1.96 (1 - min KS p)/0.95")
+            for s, r in g.groupby("dt_safety")[cpu].first().items():
                 ax.annotate(f"{s:g}", (r, 0.05), fontsize=5, rotation=90)
             ax.axhline(1.959964, color="k", lw=0.6, ls="--")
             ax.set_xscale("log")
             ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-            ax.set_xlabel("CPU per discharge (s)")
+            ax.set_xlabel("CPU per discharge (s)" if cpu == "cpu_s_per_discharge" else "CPU per pile (s)")
             ax.set_ylabel("deviation from the finest step")
             ax.set_title(f"L = {length:g} (labels: dt_safety)", fontsize=8)
         axes[0][0].legend(frameon=False, fontsize=5)

@@ -10,6 +10,7 @@ independent and the tests apply. A step at which a scene becomes unstable is rec
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 
@@ -18,17 +19,21 @@ import pandas as pd
 from scipy.stats import ks_2samp
 
 from ..analysis import fits, statistics
-from ..deposition import deposit
+from ..deposition import DepositionProtocol, deposit
 from ..discharge import DischargeProtocol, discharge
 from ..errors import StabilityError
 from ..params import Params
 
 Z95 = 1.959964
+#: heights closer than this (in d) are the same height: the identity criterion of the stop-rule study
+HEIGHT_RESOLUTION = 1e-3
 
 
 def _run(dt_safety: float, length: float, piles: int, widths, seed: int, protocol: DischargeProtocol):
     """(discharge rows, N per pile, CPU s of the deposits, CPU s of the discharges, error or '')."""
     params = Params(dt_safety=dt_safety)
+    # both stages at this step: the discharge follows the bank's Params, not its own default
+    protocol = dataclasses.replace(protocol, dt_safety=None)
     rows, ns = [], []
     t0 = time.process_time()
     try:
@@ -182,7 +187,7 @@ def dt_observables(
     return pd.DataFrame(rows)
 
 
-def verdict(table: pd.DataFrame) -> pd.DataFrame:
+def verdict(table: pd.DataFrame, cpu: str = "cpu_s_per_discharge") -> pd.DataFrame:
     """Per dt_safety: observables compared, how many differ at 95 %, how many would by chance
     (5 % of them, and the 95 % upper bound of that count), whether any run was unstable, CPU per discharge."""
     from scipy.stats import binom
@@ -200,9 +205,264 @@ def verdict(table: pd.DataFrame) -> pd.DataFrame:
                 "differ": differ,
                 "differ_by_chance_95": int(binom.ppf(0.95, n, 0.05)) if n else 0,
                 "unstable": bool((g["unstable"] != "").any()),
-                "cpu_s_per_discharge": float(compared.groupby("L")["cpu_s_per_discharge"].first().mean())
-                if n
-                else np.nan,
+                cpu: float(compared.groupby("L")[cpu].first().mean()) if n else np.nan,
             }
         )
     return pd.DataFrame(out)
+
+
+def _paired_z(
+    test: np.ndarray, reference: np.ndarray, value: float, ref_value: float, resolution: float = 0.0
+) -> float:
+    """Deviation in units of the spread of the paired bootstrap differences (same piles drawn).
+
+    A difference within ``resolution`` is no difference: discharged twice, a pile that hardly
+    flows settles to heights a round-off apart, and the paired spread of such a pair is as small,
+    so without a floor a 1e-6 d shift would count as many standard errors."""
+    diff = test - reference
+    diff = diff[np.isfinite(diff)]
+    if abs(value - ref_value) <= resolution or (not np.isfinite(value) and not np.isfinite(ref_value)):
+        return 0.0
+    if diff.size < 20 or not np.isfinite(value - ref_value):
+        return np.nan
+    se = float(np.std(diff, ddof=1))
+    return (value - ref_value) / se if se > 0 else np.inf
+
+
+def discharge_dt_observables(
+    piles_per_length: dict[float, int],
+    widths,
+    dt_safeties,
+    seed: int = 1,
+    replicates: int = 200,
+    protocol: DischargeProtocol | None = None,
+    model: str = fits.PEAK_MODEL,
+    window: float | None = fits.PEAK_WINDOW,
+    bank_params: Params | None = None,
+) -> pd.DataFrame:
+    """The discharge's own time step: one bank per L (deposited with ``bank_params``), discharged at
+    every ``dt_safety`` (``DischargeProtocol.dt_safety``), each observable compared with the finest step.
+
+    The same piles are discharged at every step, so the comparison is paired and the stricter for it:
+    <h>/L, sigma_h/L and w_c differ from the reference by z = difference / spread of the paired
+    bootstrap differences (the same piles drawn in every replicate); F(s) by a two-sample KS test;
+    ``identical_s`` is the share of (pile, w) with exactly the reference's s."""
+    protocol = protocol or DischargeProtocol()
+    bank_params = bank_params or Params()
+    dt_safeties = sorted(dt_safeties)
+    rows = []
+    for length, piles in piles_per_length.items():
+        length = float(length)
+        bank = [deposit(length, seed, bank_params, pile_id=k) for k in range(piles)]
+        runs = {}
+        for s in dt_safeties:
+            proto = dataclasses.replace(protocol, dt_safety=s)
+            t0 = time.process_time()
+            error, out = "", []
+            try:
+                for p in bank:
+                    for w in widths:
+                        out.append(discharge(p, float(w), None, proto).row())
+            except StabilityError as exc:
+                error = str(exc)[:200]
+            runs[s] = (pd.DataFrame(out), (time.process_time() - t0) / max(len(out), 1), error)
+        ref_d = runs[dt_safeties[0]][0]
+        ref_table, ref_reps = statistics.height_statistics(ref_d, replicates, 0.95, seed)
+        ref_table = ref_table.sort_values("w")
+        _, _, ref_h = statistics.height_matrix(ref_d, length)
+        picks = statistics.length_picks(ref_h.shape[0], replicates, seed, length)
+        ref_mean_b = np.nanmean(ref_h[picks], axis=1)
+        ref_c = fits.critical_width(
+            ref_table["w"], ref_table["sigma_h_over_L"], ref_table["sigma_se"], ref_reps[length], model, window
+        )
+        ref_s = ref_d.set_index(["pile_id", "w"])["avalanche_size"]
+        for s in dt_safeties:
+            d, cpu, error = runs[s]
+            base = {
+                "dt_safety": s,
+                "dt": bank_params.replace(dt_safety=s).time_step(),
+                "L": length,
+                "piles": piles,
+                "cpu_s_per_discharge": cpu,
+                "unstable": error,
+            }
+            if error or d.empty or len(d) != len(ref_d):
+                rows.append(
+                    {
+                        **base,
+                        "observable": "stable",
+                        "w": np.nan,
+                        "value": 0.0,
+                        "reference": 1.0,
+                        "z": np.nan,
+                        "ks_p": np.nan,
+                        "indistinguishable": False,
+                    }
+                )
+                continue
+            table, reps = statistics.height_statistics(d, replicates, 0.95, seed)
+            table = table.sort_values("w")
+            _, _, h = statistics.height_matrix(d, length)
+            mean_b = np.nanmean(h[picks], axis=1)
+            for k, (row, ref) in enumerate(zip(table.itertuples(), ref_table.itertuples())):
+                for name, value, ref_value, rep, ref_rep in (
+                    ("mean_h_over_L", row.mean_h_over_L, ref.mean_h_over_L, mean_b[:, k], ref_mean_b[:, k]),
+                    (
+                        "sigma_h_over_L",
+                        row.sigma_h_over_L,
+                        ref.sigma_h_over_L,
+                        reps[length][:, k],
+                        ref_reps[length][:, k],
+                    ),
+                ):
+                    z = _paired_z(rep, ref_rep, value, ref_value, HEIGHT_RESOLUTION / length)
+                    rows.append(
+                        {
+                            **base,
+                            "observable": name,
+                            "w": row.w,
+                            "value": value,
+                            "reference": ref_value,
+                            "z": z,
+                            "ks_p": np.nan,
+                            "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
+                        }
+                    )
+            sizes = d.set_index(["pile_id", "w"])["avalanche_size"]
+            for w in sorted(d["w"].unique()):
+                a = sizes.xs(w, level="w")
+                b = ref_s.xs(w, level="w")
+                p = 1.0 if s == dt_safeties[0] else float(ks_2samp(a.to_numpy(), b.to_numpy()).pvalue)
+                rows.append(
+                    {
+                        **base,
+                        "observable": "F(s)",
+                        "w": float(w),
+                        "value": float(a.mean()),
+                        "reference": float(b.mean()),
+                        "z": np.nan,
+                        "ks_p": p,
+                        "identical_s": float(np.mean(a.to_numpy() == b.loc[a.index].to_numpy())),
+                        "indistinguishable": p > 0.05,
+                    }
+                )
+            c = fits.critical_width(table["w"], table["sigma_h_over_L"], table["sigma_se"], reps[length], model, window)
+            # the fits themselves, flagged or not: a flag says the sample does not locate the peak
+            # well, which the paired bootstrap spread already carries
+            value = c.fit.centre if c.fit.ok else np.nan
+            ref_value = ref_c.fit.centre if ref_c.fit.ok else np.nan
+            z = _paired_z(c.centres, ref_c.centres, value, ref_value)
+            rows.append(
+                {
+                    **base,
+                    "observable": "w_c",
+                    "w": np.nan,
+                    "value": value,
+                    "reference": ref_value,
+                    "z": z,
+                    "ks_p": np.nan,
+                    "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def relaxation_dt_observables(
+    piles_per_length: dict[float, int],
+    relax_dt_safeties,
+    seed: int = 1,
+    replicates: int = 200,
+    params: Params | None = None,
+    protocol: DepositionProtocol | None = None,
+) -> pd.DataFrame:
+    """The bank relaxation's own time step: the same rain (bit-identical up to its end), relaxed at
+    every ``relax_dt_safety``, against the finest. Observables of a bank: N, and the centre height
+    h/L of the pile (its mean and spread over piles: the clogged side of Figs 3-4 is made of it).
+    Paired like :func:`discharge_dt_observables`; ``cpu_s_per_pile`` is the CPU of one deposition."""
+    from ..discharge import centre_height
+
+    params = params or Params()
+    protocol = protocol or DepositionProtocol()
+    steps = sorted(relax_dt_safeties)
+    rows = []
+    for length, piles in piles_per_length.items():
+        length = float(length)
+        per = {}
+        for s in steps:
+            proto = dataclasses.replace(protocol, relax_dt_safety=s)
+            t0 = time.process_time()
+            ns, hs = [], []
+            error = ""
+            try:
+                for k in range(piles):
+                    p = deposit(length, seed, params, proto, pile_id=k)
+                    g = p.grains
+                    ns.append(p.n)
+                    hs.append(centre_height(g["x"], g["y"], g["d"]) / length)
+            except StabilityError as exc:
+                error = str(exc)[:200]
+            per[s] = (np.asarray(ns, float), np.asarray(hs, float), (time.process_time() - t0) / piles, error)
+        picks = statistics.length_picks(piles, replicates, seed, length)
+        ref_n, ref_h, _, _ = per[steps[0]]
+        for s in steps:
+            ns, hs, cpu, error = per[s]
+            base = {
+                "dt_safety": s,
+                "dt": params.replace(dt_safety=s).time_step(),
+                "L": length,
+                "piles": piles,
+                "cpu_s_per_pile": cpu,
+                "unstable": error,
+            }
+            if error:
+                rows.append(
+                    {
+                        **base,
+                        "observable": "stable",
+                        "value": 0.0,
+                        "reference": 1.0,
+                        "z": np.nan,
+                        "indistinguishable": False,
+                    }
+                )
+                continue
+            for name, a, b, res in (
+                ("N", ns, ref_n, 0.0),
+                ("mean_h_over_L", hs, ref_h, HEIGHT_RESOLUTION / length),
+            ):
+                z = _paired_z(a[picks].mean(axis=1), b[picks].mean(axis=1), float(a.mean()), float(b.mean()), res)
+                rows.append(
+                    {
+                        **base,
+                        "observable": name,
+                        "value": float(a.mean()),
+                        "reference": float(b.mean()),
+                        "z": z,
+                        "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
+                    }
+                )
+            a_sd, b_sd = hs[picks].std(axis=1, ddof=1), ref_h[picks].std(axis=1, ddof=1)
+            z = _paired_z(a_sd, b_sd, float(hs.std(ddof=1)), float(ref_h.std(ddof=1)), HEIGHT_RESOLUTION / length)
+            rows.append(
+                {
+                    **base,
+                    "observable": "sigma_h_over_L",
+                    "value": float(hs.std(ddof=1)),
+                    "reference": float(ref_h.std(ddof=1)),
+                    "z": z,
+                    "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
+                }
+            )
+            p = 1.0 if s == steps[0] else float(ks_2samp(ns, ref_n).pvalue)
+            rows.append(
+                {
+                    **base,
+                    "observable": "F(N)",
+                    "value": float(np.median(ns)),
+                    "reference": float(np.median(ref_n)),
+                    "z": np.nan,
+                    "ks_p": p,
+                    "indistinguishable": p > 0.05,
+                }
+            )
+    return pd.DataFrame(rows)

@@ -15,6 +15,9 @@ class VerificationSettings:
     the stop-rule study (at every width of the study's grid); ``dt_*``: the
     lengths, piles per length and steps (fractions of the stability bound, the
     finest is the reference) of the time-step study of every observable;
+    ``dt_stage_safeties``: the steps of the two studies that give one stage its own
+    step (the discharges of one bank; the relaxation after one rain), at the same
+    lengths and piles;
     ``pile_count_*``: the lengths and piles per length of the pile-count study
     (N under each open choice of the deposition protocol)."""
 
@@ -32,6 +35,7 @@ class VerificationSettings:
     dt_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
     dt_piles: tuple[int, ...] = (32, 32, 6)
     dt_safeties: tuple[float, ...] = (0.04, 0.08, 0.16, 0.24, 0.32, 0.48)
+    dt_stage_safeties: tuple[float, ...] = (0.04, 0.08, 0.12, 0.16, 0.24, 0.32)
     pile_count_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
     pile_count_piles: tuple[int, ...] = (16, 8, 4)
 
