@@ -1,5 +1,7 @@
 """Deposition: the rain, its stop rule, equilibrium, and reproducibility."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -55,9 +57,11 @@ def test_streams_depend_on_seed_length_and_pile_only():
 @pytest.mark.parametrize("length", [10.0, 25.0])
 def test_skipping_the_free_fall_changes_nothing_where_trajectories_compare(length):
     # two layers: the grains land and settle; inserting them late at their exact
-    # free-fall state only changes round-off (amplified to ~1e-7 by the contacts)
-    a = deposit(length, 7, protocol=DepositionProtocol(max_layers=2))
-    b = deposit(length, 7, protocol=DepositionProtocol(max_layers=2, simulate_free_fall=True))
+    # free-fall state only changes round-off (amplified to ~1e-7 by the contacts). Relaxed at the
+    # rain's step: what is compared is the shortcut, not how a coarser relaxation amplifies round-off
+    rain = DepositionProtocol(max_layers=2, relax_dt_safety=None)
+    a = deposit(length, 7, protocol=rain)
+    b = deposit(length, 7, protocol=dataclasses.replace(rain, simulate_free_fall=True))
     assert a.n == b.n
     # grains may be inserted in another order: compare the piles as sets (sorted by x)
     ga = a.grains.sort_values("x").to_numpy()

@@ -122,7 +122,7 @@ def test_the_relaxation_keeps_the_rain_bit_identical():
     # the rain ends in the same state whatever the relaxation's step: only what follows differs
     from pilesim.deposition import DepositionProtocol, deposit
 
-    base = deposit(10.0, 3, protocol=DepositionProtocol(min_layers=3, max_layers=4))
+    base = deposit(10.0, 3, protocol=DepositionProtocol(min_layers=3, max_layers=4, relax_dt_safety=None))
     other = deposit(10.0, 3, protocol=DepositionProtocol(min_layers=3, max_layers=4, relax_dt_safety=0.16))
     assert base.meta["rain_steps"] == other.meta["rain_steps"] and base.meta["rain_dt"] == other.meta["rain_dt"]
     assert base.meta["heap_counts"] == other.meta["heap_counts"]

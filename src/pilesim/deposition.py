@@ -41,9 +41,12 @@ class DepositionProtocol:
     (a release, a grain coming within reach) in slices of at most
     ``insert_interval``, so that the heap top it is judged against stays fresh.
     ``relax_dt_safety``: the time step of the relaxation after the rain, as a fraction of the
-    stability bound (None: the rain's, ``Params.dt_safety``). The rain's impacts set the packing;
-    the relaxation is a slow drain over the sides and a settling, like a discharge
-    (results/verification/dt_relaxation.csv measures what a coarser step changes).
+    stability bound (None: the rain's, ``Params.dt_safety``). The rain's impacts set the packing
+    (its step stays 0.08); the relaxation is a slow drain over the sides and a settling, like a
+    discharge. The same rains relaxed at 0.04 ... 0.32 (results/verification/dt_relaxation.csv):
+    at L = 25 and 50 (32 piles) N, <h>/L and sigma_h/L of the bank agree with the 0.04 reference
+    at 0.24 and 0.32; the 8 piles of L = 75 flag sigma_h at every step, 0.08 included, a
+    fluctuation of the reference. Hence 0.24, as for the discharges: 1.6x cheaper piles.
     """
 
     grains_per_layer: int | None = None
@@ -56,7 +59,7 @@ class DepositionProtocol:
     insert_margin: float = 2.0
     insert_interval: float = 0.25
     simulate_free_fall: bool = False
-    relax_dt_safety: float | None = None
+    relax_dt_safety: float | None = 0.24
     equilibrium: EquilibriumCriteria = field(default_factory=EquilibriumCriteria)
 
     def __post_init__(self) -> None:

@@ -13,7 +13,14 @@ import numpy as np
 import pandas as pd
 
 from .arch import blocking_arch
-from .equilibrium import EquilibriumCriteria, at_rest_near_centre, protocol_from_dict, relax
+from .equilibrium import (
+    EquilibriumCriteria,
+    at_rest_near_centre,
+    equilibrium_figures,
+    is_static,
+    protocol_from_dict,
+    relax,
+)
 from .params import Floor, Params
 from .pile import Pile, restore
 
@@ -47,12 +54,12 @@ class DischargeProtocol:
     stop: str = "static"
     answer_margin: float = 3.0
     #: the discharge's own time step as a fraction of the stability bound (None: the step of the
-    #: Params in use, i.e. the bank's). The bank's dt_safety sets the piles' structure (the spread of
-    #: their heights moves with it: results/verification/dt_observables.csv); a discharge only needs
-    #: its own observables right. One bank discharged at 0.04 ... 0.32 (32/32/8 piles at L = 25/50/75,
-    #: results/verification/dt_discharge.csv): 0.24 is the largest step at which no observable differs
-    #: from the 0.04 reference at 95 % (paired), and three times cheaper than the bank's 0.08
-    dt_safety: float | None = None
+    #: Params in use, i.e. the bank's). The bank's rain sets the piles' structure (the spread of
+    #: their heights moves with its step: results/verification/dt_observables.csv); a discharge
+    #: only needs its own observables right. One bank discharged at 0.04 ... 0.32 (32/32/8 piles
+    #: at L = 25/50/75, results/verification/dt_discharge.csv): 0.24 is the largest step at which
+    #: no observable differs from the 0.04 reference at 95 % (paired), 2.7x cheaper than 0.08
+    dt_safety: float | None = 0.24
 
     def __post_init__(self) -> None:
         if self.stop not in ("static", "answer"):
@@ -197,7 +204,9 @@ def discharge(
         half, crit = 0.5 * w + protocol.answer_margin, protocol.equilibrium
 
         def test(s):
-            return at_rest_near_centre(s, half, crit)
+            # the neighbourhood's per-grain test can be stricter than the heap's mean one: whichever
+            # holds first, so the answer rule never runs longer than the strict rule
+            return at_rest_near_centre(s, half, crit) or is_static(equilibrium_figures(s), crit)
 
     reached, _ = relax(sim, protocol.equilibrium, hook, test)
     pos = sim.positions

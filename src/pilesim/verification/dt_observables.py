@@ -32,12 +32,13 @@ HEIGHT_RESOLUTION = 1e-3
 def _run(dt_safety: float, length: float, piles: int, widths, seed: int, protocol: DischargeProtocol):
     """(discharge rows, N per pile, CPU s of the deposits, CPU s of the discharges, error or '')."""
     params = Params(dt_safety=dt_safety)
-    # both stages at this step: the discharge follows the bank's Params, not its own default
+    # every stage at this step: the relaxation and the discharges follow the Params, not their own defaults
     protocol = dataclasses.replace(protocol, dt_safety=None)
+    rain = DepositionProtocol(relax_dt_safety=None)
     rows, ns = [], []
     t0 = time.process_time()
     try:
-        bank = [deposit(float(length), seed, params, pile_id=k) for k in range(piles)]
+        bank = [deposit(float(length), seed, params, rain, pile_id=k) for k in range(piles)]
     except StabilityError as exc:
         return pd.DataFrame(), [], time.process_time() - t0, 0.0, str(exc)[:200]
     cpu_deposit = time.process_time() - t0

@@ -55,22 +55,35 @@ def extreme_cases(length: float = 15.0, seed: int = 3) -> pd.DataFrame:
         r = discharge(p, 0.03)
         return f"N={p.n}, s={r.avalanche_size}, h={r.centre_height}", p.n == 0 and r.avalanche_size == 0
 
+    # a tiny heap's N is one chaotic drain (3 to 18 grains at L = 12 for the same settings): friction's
+    # effect on N is judged on the mean of REPLICAS piles, not on one
+    replicas = 8
+
+    def mean_n(params):
+        piles = [deposit(length, seed + k, params, small) for k in range(replicas)]
+        return float(np.mean([p.n for p in piles])), piles[0]
+
+    base_n, _ = mean_n(Params())
+
     def frictionless():
-        p = deposit(length, seed, Params(mu=0.0), small)
+        n, p = mean_n(Params(mu=0.0))
         r = discharge(p, 2.0, Params(mu=0.0))
-        return f"N={p.n} (with friction {pile.n}), s={r.avalanche_size}", p.n < pile.n and r.stopped_by == "equilibrium"
+        return (
+            f"mean N={n:.1f} (with friction {base_n:.1f}), s={r.avalanche_size}",
+            n < base_n and r.stopped_by == "equilibrium",
+        )
 
     def sticky():
-        p = deposit(length, seed, Params(mu=10.0), small)
+        n, p = mean_n(Params(mu=10.0))
         r = discharge(p, 2.0, Params(mu=10.0))
         return (
-            f"N={p.n} (mu=0.9: {pile.n}), s={r.avalanche_size}",
-            p.n >= pile.n * 0.8 and r.stopped_by == "equilibrium",
+            f"mean N={n:.1f} (mu=0.9: {base_n:.1f}), s={r.avalanche_size}",
+            n >= base_n * 0.8 and r.stopped_by == "equilibrium",
         )
 
     def no_tangential_spring():
-        p = deposit(length, seed, Params(kt=0.0), small)
-        return f"N={p.n}", p.n < pile.n
+        n, _ = mean_n(Params(kt=0.0))
+        return f"mean N={n:.1f}", n < base_n
 
     def monodisperse():
         p = deposit(length, seed, Params(diameter_min=1.0, diameter_max=1.0), small)
