@@ -2,14 +2,17 @@
 # Only this study's own choices are written here; every other value takes its
 # default from the package (docs/model.md lists them, config/schema.yaml
 # describes each key) and results/config_used.yaml records the resolved whole.
-lengths: [25, 50, 75]
+# The paper's five sizes. Piles: 32 where they are cheap; 16 at L = 100 and 125, whose
+# deposition and discharges cost 5 to 10 times those of L = 50 (README, "Where the time goes").
+lengths: [25, 50, 75, 100, 125]
 widths: {min: 1.0, max: 7.0, step: 0.5}
-piles: {25: 48, 50: 32, 75: 32}
+piles: {25: 32, 50: 32, 75: 32, 100: 16, 125: 16}
 chunk_size: 16
 seed: 2010
 
 figures:
-  fig2: {widths: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}
+  fig1: {length: 75}
+  fig2: {length: 75, widths: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}
 
 # Beyond the paper (snakemake --cores 2 beyond; the default target does not run them):
 # the paper's size dispersion is the study above (d in [0.95, 1.05]); these two widen it,
@@ -17,7 +20,9 @@ figures:
 scenarios:
   dispersion_20:
     params: {diameter_min: 0.8, diameter_max: 1.2}
+    lengths: [25, 50, 75]
     piles: {25: 32, 50: 16, 75: 16}
   dispersion_40:
     params: {diameter_min: 0.6, diameter_max: 1.4}
+    lengths: [25, 50, 75]
     piles: {25: 32, 50: 16, 75: 16}
