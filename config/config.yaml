@@ -2,12 +2,13 @@
 # Only this study's own choices are written here; every other value takes its
 # default from the package (docs/model.md lists them, config/schema.yaml
 # describes each key) and results/config_used.yaml records the resolved whole.
-# The paper's five sizes. Piles: 32 where they are cheap; 16 at L = 100 and 125, whose
-# deposition and discharges cost 5 to 10 times those of L = 50 (README, "Where the time goes").
+# The paper's five sizes in about a quarter of an hour on 2 cores. A pile with its 13 discharges
+# costs 2, 5, 13, 31 and 63 CPU-s at L = 25 ... 125 (README, "Where the time goes"): 32 piles
+# where they are cheap, fewer where they are not.
 lengths: [25, 50, 75, 100, 125]
 widths: {min: 1.0, max: 7.0, step: 0.5}
-piles: {25: 32, 50: 32, 75: 32, 100: 16, 125: 16}
-chunk_size: 16
+piles: {25: 32, 50: 32, 75: 24, 100: 16, 125: 8}
+chunk_size: 8
 seed: 2010
 
 figures:
