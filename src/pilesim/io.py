@@ -174,12 +174,19 @@ def _write_sealed(table: pa.Table, path: PathLike) -> None:
 # ---------------------------------------------------------------------- tables
 def write_table(df: pd.DataFrame, path: PathLike) -> None:
     """A DataFrame as a sealed parquet table (index dropped)."""
-    _write_sealed(pa.Table.from_pandas(df, preserve_index=False), path)
+    _write_sealed(pa.Table.from_pandas(df, preserve_index=False, nthreads=1), path)
+
+
+#: Arrow's parquet reader starts background threads (pre-buffering, column decoding) that can still be
+#: alive when a short job's interpreter exits, and abort it with "terminate called without an active
+#: exception" (apache/arrow#34314; seen twice in our workflow tests). The tables are small: read them
+#: on the calling thread only.
+_READ_OPTIONS = {"use_threads": False, "pre_buffer": False}
 
 
 def read_table(path: PathLike) -> pd.DataFrame:
     """A table written by :func:`write_table`, checked against its checksum first."""
-    return pd.read_parquet(_bytes_io.BytesIO(verified_bytes(path)))
+    return pd.read_parquet(_bytes_io.BytesIO(verified_bytes(path)), **_READ_OPTIONS)
 
 
 def read_tables(paths: Iterable[PathLike]) -> pd.DataFrame:
@@ -232,7 +239,7 @@ def read_bank(path: PathLike) -> list[Pile]:
     """Every pile of a bank file; DamagedFileError for a damaged file, PileFileError for a foreign one."""
     data = verified_bytes(path)
     try:
-        table = pq.read_table(pa.BufferReader(data))
+        table = pq.read_table(pa.BufferReader(data), **_READ_OPTIONS)
     except Exception as exc:  # pyarrow raises several types for damaged files
         raise PileFileError(f"{path}: not a readable parquet file ({exc})") from exc
     metadata = table.schema.metadata or {}
