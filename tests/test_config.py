@@ -115,10 +115,11 @@ def test_the_default_study_states_only_its_own_choices():
 
     extra = {k: v for k, v in study.items() if k not in bare and k != "scenarios"}
     assert list(restated("config", extra, defaults)) == []
-    # a scenario states only what it changes
+    # a scenario states only what it changes in the study it is merged into
+    resolved_study = resolve({k: v for k, v in study.items() if k != "scenarios"})
     for name, changes in study.get("scenarios", {}).items():
         physics = {k: v for k, v in changes.items() if k not in bare}
-        assert list(restated(f"scenarios.{name}", physics, defaults)) == []
+        assert list(restated(f"scenarios.{name}", physics, resolved_study)) == []
 
 
 def test_a_scenario_is_the_study_with_its_overrides_merged_key_by_key():
