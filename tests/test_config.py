@@ -251,3 +251,11 @@ def test_config_readme_describes_every_key_with_the_package_default():
 def test_the_time_step_study_needs_one_pile_count_per_length():
     with pytest.raises(ValueError, match="'verification.dt_piles'"):
         check_config(_config(verification={"dt_lengths": [10, 20], "dt_piles": [4]}))
+
+
+def test_figs_1_and_2_show_the_papers_size_when_it_is_run_else_the_largest():
+    from pilesim.config import figure_length
+
+    assert figure_length(None, [25, 50, 75, 100, 125]) == 75.0
+    assert figure_length(None, ["25", "50"]) == 50.0
+    assert figure_length(100, [25, 75, 100]) == 100.0

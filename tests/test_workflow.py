@@ -333,8 +333,8 @@ def test_a_partial_configfile_updates_the_default_configuration(project):
     # Snakemake's documented behaviour: --configfile and --config update config/config.yaml key by key
     (project / "partial.yaml").write_text("lengths: [25]\n")
     jobs = planned_jobs(project, "partial.yaml")
-    assert jobs.get("deposit_chunk") == 3  # the default study's 48 piles at L = 25, 16 to a chunk
-    assert jobs.get("discharge_chunk") == 3 * 13  # and its 13 widths
+    assert jobs.get("deposit_chunk") == 4  # the default study's 32 piles at L = 25, 8 to a chunk
+    assert jobs.get("discharge_chunk") == 4 * 13  # and its 13 widths
     # items of a --config list arrive as text ('15'): read as numbers
     proc = snakemake(project, "-n", "--configfile", "config/test.yaml", "--config", "seed=3", "lengths=[15]")
     assert "deposit_chunk" in proc.stdout and "L15" in proc.stdout and "L10/" not in proc.stdout

@@ -40,12 +40,22 @@ class StatisticsSettings:
 
 
 FIG1_OUTCOMES = ("clog", "collapse")
+#: the paper's Figs 1 and 2 show L = 75
+PAPER_FIGURE_LENGTH = 75.0
+
+
+def figure_length(wanted: float | None, lengths) -> float:
+    """The L a figure shows: ``wanted`` if given, else the paper's L = 75 if it is run, else the largest run."""
+    if wanted is not None:
+        return float(wanted)
+    run = [float(length) for length in lengths]
+    return PAPER_FIGURE_LENGTH if PAPER_FIGURE_LENGTH in run else max(run)
 
 
 @dataclass(frozen=True)
 class Fig1Settings:
     """The pile shown before and after discharges at ``widths`` (the paper: L = 75,
-    w = 2.2, 4.2, 5.2); ``length`` None: the largest L run.
+    w = 2.2, 4.2, 5.2); ``length`` None: L = 75 if it is run, else the largest L run.
 
     ``pile`` None: the shown pile is chosen by rule -- the first of bank piles
     0 .. ``candidates`` - 1 whose discharges end as ``outcomes`` says, one per
@@ -65,7 +75,7 @@ class Fig1Settings:
 
 @dataclass(frozen=True)
 class Fig2Settings:
-    """F(s) at ``length`` (None: the largest L run) for ``widths`` (None: every width run)."""
+    """F(s) at ``length`` (None: L = 75 if it is run, else the largest) for ``widths`` (None: every width run)."""
 
     length: float | None = None
     widths: tuple[float, ...] | None = None
@@ -324,10 +334,10 @@ def check_config(config: dict[str, Any]) -> dict[str, Any]:
         if wanted is not None and format_length(_finite_number(f"figures.{name}.length", wanted)) not in spelt:
             raise ValueError(
                 f"config key 'figures.{name}.length': L = {wanted:g} is not among the lengths run {spelt}; "
-                "choose one of them, or null for the largest"
+                "choose one of them, or null (L = 75 if it is run, else the largest)"
             )
     fig1 = resolved["figures"]["fig1"]
-    shown = fig1["length"] if fig1["length"] is not None else max(lengths)
+    shown = figure_length(fig1["length"], lengths)
     available = piles_for(config, shown)
     if fig1["pile"] is None:
         if len(fig1["outcomes"]) != len(fig1["widths"]):

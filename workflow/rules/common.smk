@@ -4,6 +4,7 @@
 from pilesim.core import kernel_hash
 from pilesim.config import (
     check_config,
+    figure_length,
     scenario_config,
     format_length,
     format_width,
@@ -98,10 +99,10 @@ def dt_piles(length):
     return dict(zip(DT_LENGTHS, VERIFY["dt_piles"]))[format_length(float(length))]
 
 
-def figure_length(key):
-    """The L a figure shows: its configured one (check_config made sure it is run), else the largest."""
-    wanted = FIGS[key]["length"]
-    return max(LENGTHS, key=float) if wanted is None else format_length(wanted)
+def shown_length(key):
+    """The L a figure shows: its configured one (check_config made sure it is run), else L = 75 if run,
+    else the largest."""
+    return format_length(figure_length(FIGS[key]["length"], LENGTHS))
 
 
 def fig1_widths():
@@ -116,7 +117,7 @@ def bank_chunk_of_pile(length, pile_id):
 def fig1_piles():
     """The bank piles Fig. 1 may show: the configured one, or the candidates of its rule."""
     given = FIGS["fig1"]["pile"]
-    available = piles_for(config, float(figure_length("fig1")))
+    available = piles_for(config, float(shown_length("fig1")))
     return (
         [given]
         if given is not None
@@ -126,14 +127,14 @@ def fig1_piles():
 
 def fig1_banks(wildcards=None):
     """The bank chunks holding Fig. 1's candidate piles, in order."""
-    length = figure_length("fig1")
+    length = shown_length("fig1")
     return sorted({bank_chunk_of_pile(length, k) for k in fig1_piles()})
 
 
 def fig1_snapshots(kind=""):
     """The snapshot tables of Fig. 1's pile, one per width ("_contacts": its contact forces)."""
     return [
-        f"results/L{figure_length('fig1')}/fig1/w{w}{kind}.parquet"
+        f"results/L{shown_length('fig1')}/fig1/w{w}{kind}.parquet"
         for w in fig1_widths()
     ]
 

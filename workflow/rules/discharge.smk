@@ -41,7 +41,7 @@ rule discharge_fig1_pile:
         kernels=KERNELS,
         banks=fig1_banks,
     output:
-        choice=f"results/L{figure_length('fig1')}/fig1/pile.json",
+        choice=f"results/L{shown_length('fig1')}/fig1/pile.json",
         grains=fig1_snapshots(),
         contacts=fig1_snapshots("_contacts"),
     log:

@@ -55,7 +55,7 @@ rule figures_fig2:
     benchmark:
         "benchmarks/figures/fig2.tsv"
     params:
-        length=float(figure_length("fig2")),
+        length=float(shown_length("fig2")),
         widths=FIGS["fig2"]["widths"],
         style=FIGS["fig2"]["style"],
     script:
