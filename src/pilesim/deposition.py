@@ -43,10 +43,11 @@ class DepositionProtocol:
     ``relax_dt_safety``: the time step of the relaxation after the rain, as a fraction of the
     stability bound (None: the rain's, ``Params.dt_safety``). The rain's impacts set the packing
     (its step stays 0.08); the relaxation is a slow drain over the sides and a settling, like a
-    discharge. The same rains relaxed at 0.04 ... 0.32 (results/verification/dt_relaxation.csv):
-    at L = 25 and 50 (32 piles) N, <h>/L and sigma_h/L of the bank agree with the 0.04 reference
-    at 0.24 and 0.32; the 8 piles of L = 75 flag sigma_h at every step, 0.08 included, a
-    fluctuation of the reference. Hence 0.24, as for the discharges: 1.6x cheaper piles.
+    discharge. The same rains relaxed at 0.04 ... 0.32 (results/verification/dt_relaxation.csv,
+    and a second sample with seed 1): at L = 25 and 50 (32 piles) N, <h>/L and sigma_h/L of the
+    bank agree with the 0.04 reference at every step; the few piles of L = 75 flag one height
+    observable at every step, 0.08 included (a fluctuation of the reference), and N too at 0.32.
+    Hence 0.24, as for the discharges: 1.6x cheaper piles.
     """
 
     grains_per_layer: int | None = None

@@ -56,9 +56,10 @@ class DischargeProtocol:
     #: the discharge's own time step as a fraction of the stability bound (None: the step of the
     #: Params in use, i.e. the bank's). The bank's rain sets the piles' structure (the spread of
     #: their heights moves with its step: results/verification/dt_observables.csv); a discharge
-    #: only needs its own observables right. One bank discharged at 0.04 ... 0.32 (32/32/8 piles
-    #: at L = 25/50/75, results/verification/dt_discharge.csv): 0.24 is the largest step at which
-    #: no observable differs from the 0.04 reference at 95 % (paired), 2.7x cheaper than 0.08
+    #: only needs its own observables right. One bank discharged at 0.04 ... 0.32 (32/32/6 piles
+    #: at L = 25/50/75, results/verification/dt_discharge.csv; a second sample with seed 1 too):
+    #: 0.24 is the largest step at which no observable differs from the 0.04 reference at 95 %
+    #: (paired) in both samples (0.32 fails in one), 2.7x cheaper than 0.08
     dt_safety: float | None = 0.24
 
     def __post_init__(self) -> None:
