@@ -16,13 +16,16 @@ figures:
 
 # Beyond the paper (snakemake --cores 2 beyond; the default target does not run them):
 # the paper's size dispersion is the study above (d in [0.95, 1.05]); these two widen it,
-# at the same mean diameter, with half its piles, at the three smaller sizes.
+# at the same mean diameter, with half its piles, at the three smaller sizes (their Figs 1 and 2
+# at L = 75 even under a configuration that draws the study's at another size).
 scenarios:
   dispersion_20:
     params: {diameter_min: 0.8, diameter_max: 1.2}
     lengths: [25, 50, 75]
     piles: {25: 32, 50: 16, 75: 16}
+    figures: {fig1: {length: 75}, fig2: {length: 75}}
   dispersion_40:
     params: {diameter_min: 0.6, diameter_max: 1.4}
     lengths: [25, 50, 75]
     piles: {25: 32, 50: 16, 75: 16}
+    figures: {fig1: {length: 75}, fig2: {length: 75}}
