@@ -556,17 +556,18 @@ def verification_dt_observables_length(
 
 
 def verification_dt_observables(
-    tables: Sequence[str], out: str, verdict_out: str, figure_outputs: Sequence[str]
+    tables: Sequence[str], out: str, verdict_out: str, figure_outputs: Sequence[str], cpu: str = "cpu_s_per_discharge"
 ) -> None:
-    """The time-step study of every L: the whole table, the verdict per step, the figure."""
+    """A time-step study of every L: the whole table, the verdict per step, the figure (``cpu``: the
+    column of what one unit of work cost)."""
     from .plots import verification as vp
     from .verification.dt_observables import verdict
 
     table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
     table["unstable"] = table["unstable"].fillna("")
     write_csv(table, out)
-    _verification_table("dt_observables_verdict", verdict(table), verdict_out)
-    vp.dt_observables(table, figure_outputs)
+    _verification_table(Path(verdict_out).stem, verdict(table, cpu), verdict_out)
+    vp.dt_observables(table, figure_outputs, cpu)
 
 
 def verification_dt_stage_length(
@@ -607,16 +608,10 @@ def verification_dt_stage_length(
 def verification_dt_stage(
     stage: str, tables: Sequence[str], out: str, verdict_out: str, figures: Sequence[str]
 ) -> None:
-    """One stage's time-step study of every L: the whole table, the verdict per step, the figure."""
-    from .plots import verification as vp
-    from .verification.dt_observables import verdict
-
-    table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
-    table["unstable"] = table["unstable"].fillna("")
+    """One stage's time-step study of every L: as :func:`verification_dt_observables`, its cost per
+    discharge or per pile."""
     cpu = "cpu_s_per_discharge" if stage == "discharge" else "cpu_s_per_pile"
-    write_csv(table, out)
-    _verification_table(f"dt_{stage}_verdict", verdict(table, cpu), verdict_out)
-    vp.dt_observables(table, figures, cpu)
+    verification_dt_observables(tables, out, verdict_out, figures, cpu)
 
 
 def verification_pile_count(

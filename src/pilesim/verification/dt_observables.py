@@ -29,28 +29,34 @@ Z95 = 1.959964
 HEIGHT_RESOLUTION = 1e-3
 
 
-def _run(dt_safety: float, length: float, piles: int, widths, seed: int, protocol: DischargeProtocol):
-    """(discharge rows, N per pile, CPU s of the deposits, CPU s of the discharges, error or '')."""
-    params = Params(dt_safety=dt_safety)
-    # every stage at this step: the relaxation and the discharges follow the Params, not their own defaults
-    protocol = dataclasses.replace(protocol, dt_safety=None)
-    rain = DepositionProtocol(relax_dt_safety=None)
-    rows, ns = [], []
-    t0 = time.process_time()
-    try:
-        bank = [deposit(float(length), seed, params, rain, pile_id=k) for k in range(piles)]
-    except StabilityError as exc:
-        return pd.DataFrame(), [], time.process_time() - t0, 0.0, str(exc)[:200]
-    cpu_deposit = time.process_time() - t0
-    ns = [p.n for p in bank]
+def _discharge_bank(bank, widths, params: Params | None, protocol: DischargeProtocol):
+    """Every pile of ``bank`` discharged at every width: (rows, CPU s, error or ''); an unstable
+    discharge stops the sweep and keeps the rows done before it."""
+    rows = []
     t0 = time.process_time()
     try:
         for p in bank:
             for w in widths:
                 rows.append(discharge(p, float(w), params, protocol).row())
     except StabilityError as exc:
-        return pd.DataFrame(rows), ns, cpu_deposit, time.process_time() - t0, str(exc)[:200]
-    return pd.DataFrame(rows), ns, cpu_deposit, time.process_time() - t0, ""
+        return pd.DataFrame(rows), time.process_time() - t0, str(exc)[:200]
+    return pd.DataFrame(rows), time.process_time() - t0, ""
+
+
+def _run(dt_safety: float, length: float, piles: int, widths, seed: int, protocol: DischargeProtocol):
+    """(discharge rows, N per pile, CPU s of the deposits, CPU s of the discharges, error or '')."""
+    params = Params(dt_safety=dt_safety)
+    # every stage at this step: the relaxation and the discharges follow the Params, not their own defaults
+    protocol = dataclasses.replace(protocol, dt_safety=None)
+    rain = DepositionProtocol(relax_dt_safety=None)
+    t0 = time.process_time()
+    try:
+        bank = [deposit(float(length), seed, params, rain, pile_id=k) for k in range(piles)]
+    except StabilityError as exc:
+        return pd.DataFrame(), [], time.process_time() - t0, 0.0, str(exc)[:200]
+    cpu_deposit = time.process_time() - t0
+    rows, cpu_discharge, error = _discharge_bank(bank, widths, params, protocol)
+    return rows, [p.n for p in bank], cpu_deposit, cpu_discharge, error
 
 
 def _observables(d: pd.DataFrame, ns, replicates: int, seed: int, model: str, window) -> list[dict]:
@@ -230,6 +236,16 @@ def _paired_z(
     return (value - ref_value) / se if se > 0 else np.inf
 
 
+def _paired_statistics(d: pd.DataFrame, length: float, picks: np.ndarray, replicates: int, seed: int, model, window):
+    """One step's height table (sorted by w), its sigma_h/L replicates, the replicates of <h>/L on
+    ``picks``, and the peak fit with its bootstrap centres."""
+    table, reps = statistics.height_statistics(d, replicates, 0.95, seed)
+    table = table.sort_values("w")
+    _, _, h = statistics.height_matrix(d, length)
+    c = fits.critical_width(table["w"], table["sigma_h_over_L"], table["sigma_se"], reps[length], model, window)
+    return table, reps[length], np.nanmean(h[picks], axis=1), c
+
+
 def discharge_dt_observables(
     piles_per_length: dict[float, int],
     widths,
@@ -257,25 +273,17 @@ def discharge_dt_observables(
         bank = [deposit(length, seed, bank_params, pile_id=k) for k in range(piles)]
         runs = {}
         for s in dt_safeties:
-            proto = dataclasses.replace(protocol, dt_safety=s)
-            t0 = time.process_time()
-            error, out = "", []
-            try:
-                for p in bank:
-                    for w in widths:
-                        out.append(discharge(p, float(w), None, proto).row())
-            except StabilityError as exc:
-                error = str(exc)[:200]
-            runs[s] = (pd.DataFrame(out), (time.process_time() - t0) / max(len(out), 1), error)
+            d, cpu, error = _discharge_bank(bank, widths, None, dataclasses.replace(protocol, dt_safety=s))
+            runs[s] = (d, cpu / max(len(d), 1), error)
         ref_d = runs[dt_safeties[0]][0]
-        ref_table, ref_reps = statistics.height_statistics(ref_d, replicates, 0.95, seed)
-        ref_table = ref_table.sort_values("w")
-        _, _, ref_h = statistics.height_matrix(ref_d, length)
-        picks = statistics.length_picks(ref_h.shape[0], replicates, seed, length)
-        ref_mean_b = np.nanmean(ref_h[picks], axis=1)
-        ref_c = fits.critical_width(
-            ref_table["w"], ref_table["sigma_h_over_L"], ref_table["sigma_se"], ref_reps[length], model, window
-        )
+        picks = statistics.length_picks(piles, replicates, seed, length)
+        # each step's statistics once, the reference's included (the same piles drawn in every replicate)
+        stats = {
+            s: _paired_statistics(d, length, picks, replicates, seed, model, window)
+            for s, (d, _, error) in runs.items()
+            if s == dt_safeties[0] or not (error or d.empty or len(d) != len(ref_d))
+        }
+        ref_table, ref_reps, ref_mean_b, ref_c = stats[dt_safeties[0]]
         ref_s = ref_d.set_index(["pile_id", "w"])["avalanche_size"]
         for s in dt_safeties:
             d, cpu, error = runs[s]
@@ -301,10 +309,7 @@ def discharge_dt_observables(
                     }
                 )
                 continue
-            table, reps = statistics.height_statistics(d, replicates, 0.95, seed)
-            table = table.sort_values("w")
-            _, _, h = statistics.height_matrix(d, length)
-            mean_b = np.nanmean(h[picks], axis=1)
+            table, reps, mean_b, c = stats[s]
             for k, (row, ref) in enumerate(zip(table.itertuples(), ref_table.itertuples())):
                 for name, value, ref_value, rep, ref_rep in (
                     ("mean_h_over_L", row.mean_h_over_L, ref.mean_h_over_L, mean_b[:, k], ref_mean_b[:, k]),
@@ -312,8 +317,8 @@ def discharge_dt_observables(
                         "sigma_h_over_L",
                         row.sigma_h_over_L,
                         ref.sigma_h_over_L,
-                        reps[length][:, k],
-                        ref_reps[length][:, k],
+                        reps[:, k],
+                        ref_reps[:, k],
                     ),
                 ):
                     z = _paired_z(rep, ref_rep, value, ref_value, HEIGHT_RESOLUTION / length)
@@ -347,7 +352,6 @@ def discharge_dt_observables(
                         "indistinguishable": p > 0.05,
                     }
                 )
-            c = fits.critical_width(table["w"], table["sigma_h_over_L"], table["sigma_se"], reps[length], model, window)
             # the fits themselves, flagged or not: a flag says the sample does not locate the peak
             # well, which the paired bootstrap spread already carries
             value = c.fit.centre if c.fit.ok else np.nan
