@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .equilibrium import EquilibriumCriteria, protocol_from_dict, relax
-from .params import Floor, Params
+from .params import Floor, Params, check_stage_dt_safety
 from .pile import Pile
 from .simulation import Simulation
 
@@ -76,9 +76,7 @@ class DepositionProtocol:
             raise ValueError("DepositionProtocol.grains_per_layer must be >= 1")
         if not (self.insert_margin >= 0 and self.insert_interval > 0):
             raise ValueError("DepositionProtocol.insert_margin must be >= 0 and insert_interval > 0")
-        r = self.relax_dt_safety
-        if r is not None and (isinstance(r, bool) or not math.isfinite(r) or not 0 < r < 1):
-            raise ValueError(f"DepositionProtocol.relax_dt_safety must be None or in (0, 1), got {r!r}")
+        check_stage_dt_safety("DepositionProtocol.relax_dt_safety", self.relax_dt_safety)
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)

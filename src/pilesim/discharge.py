@@ -21,7 +21,7 @@ from .equilibrium import (
     protocol_from_dict,
     relax,
 )
-from .params import Floor, Params
+from .params import Floor, Params, check_stage_dt_safety
 from .pile import Pile, restore
 
 #: Discharges stop on looser thresholds than the bank piles: a grain in flight
@@ -69,10 +69,7 @@ class DischargeProtocol:
             raise ValueError(
                 f"DischargeProtocol.answer_margin must be a finite number >= 0, got {self.answer_margin!r}"
             )
-        if self.dt_safety is not None and (
-            isinstance(self.dt_safety, bool) or not math.isfinite(self.dt_safety) or not 0 < self.dt_safety < 1
-        ):
-            raise ValueError(f"DischargeProtocol.dt_safety must be None or in (0, 1), got {self.dt_safety!r}")
+        check_stage_dt_safety("DischargeProtocol.dt_safety", self.dt_safety)
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -166,8 +163,7 @@ def _check_width(w) -> float:
 def discharge_params(pile: Pile, params: Params | None, protocol: DischargeProtocol) -> Params:
     """The Params a discharge runs with: ``params`` (None: the pile's own), with the protocol's
     dt_safety if it sets one (an explicit ``Params.dt`` still wins, as everywhere)."""
-    if params is None:
-        params = Params.from_dict(pile.meta["params"]) if "params" in pile.meta else Params()
+    params = pile.params if params is None else params
     if protocol.dt_safety is not None:
         params = params.replace(dt_safety=float(protocol.dt_safety))
     return params

@@ -10,6 +10,12 @@ from typing import Any
 FLOOR_GRAIN_DIAMETER = 0.1  # d/10, the substrate of docs/model.md
 
 
+def check_stage_dt_safety(name: str, value) -> None:
+    """A stage's own step as a fraction of the stability bound: None (the Params' step) or in (0, 1)."""
+    if value is not None and (isinstance(value, bool) or not math.isfinite(value) or not 0 < value < 1):
+        raise ValueError(f"{name} must be None or in (0, 1), got {value!r}")
+
+
 @dataclass(frozen=True)
 class Params:
     """Contact law and numerics, in the units of docs/model.md (d = 1, g = 1, m_max = 1).

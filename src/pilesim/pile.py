@@ -37,6 +37,11 @@ class Pile:
     def pile_id(self) -> int:
         return int(self.meta.get("pile_id", 0))
 
+    @property
+    def params(self) -> Params:
+        """The Params the pile was made with (the package defaults for a pile that does not say)."""
+        return Params.from_dict(self.meta["params"]) if "params" in self.meta else Params()
+
     @classmethod
     def from_simulation(cls, sim, meta: dict[str, Any]) -> Pile:
         pos = sim.positions
@@ -66,7 +71,7 @@ def restore(pile: Pile, params=None, floor=None, *, name: str | None = None):
     of length L.  The bank pile itself is never modified.
     """
     if params is None:
-        params = Params.from_dict(pile.meta["params"]) if "params" in pile.meta else Params()
+        params = pile.params
     if floor is None:
         floor = Floor(pile.length)
     g = pile.grains
