@@ -1,12 +1,16 @@
 """Pile files: exact round trip, banks of many piles, clear errors, springs travel with the pile."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pandas as pd
 import pytest
 
 from pilesim import PileFileError
 from pilesim.deposition import deposit
-from pilesim.io import read_bank, read_pile, write_bank
+from pilesim.io import read_bank, read_pile, write_bank, write_table
 from pilesim.pile import Pile, restore
 
 
@@ -127,3 +131,21 @@ def test_every_single_byte_flip_in_a_bank_or_a_table_is_detected_on_read(tmp_pat
         assert tried > 600
         damaged_path.write_bytes(good)
         read(damaged_path)  # the intact bytes read as before
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self/task"), reason="counts threads through Linux's /proc")
+def test_reading_a_table_or_a_bank_starts_no_native_thread(tmp_path, piles):
+    """A worker thread still joinable when a short job exits aborts it (SIGABRT, "terminate called
+    without an active exception"): the readers must decode on the calling thread only. Arrow's dataset
+    scanner (``pq.read_table``, ``pd.read_parquet``) starts one even with ``use_threads=False``."""
+    write_bank(piles, tmp_path / "bank.parquet")
+    write_table(pd.DataFrame({"w": [1.0, 2.0], "name": ["a", "b"]}), tmp_path / "t.parquet")
+    code = (
+        "import os\n"
+        "from pilesim.io import read_bank, read_table\n"
+        "n = len(os.listdir('/proc/self/task'))\n"
+        f"read_bank({str(tmp_path / 'bank.parquet')!r}); read_table({str(tmp_path / 't.parquet')!r})\n"
+        "print(len(os.listdir('/proc/self/task')) - n)\n"
+    )
+    started = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert started.stdout.strip() == "0"

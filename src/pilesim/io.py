@@ -17,7 +17,6 @@ before anything is parsed, so damaged data is never read as data.
 from __future__ import annotations
 
 import hashlib
-import io as _bytes_io
 import json
 import os
 import tempfile
@@ -177,16 +176,18 @@ def write_table(df: pd.DataFrame, path: PathLike) -> None:
     _write_sealed(pa.Table.from_pandas(df, preserve_index=False, nthreads=1), path)
 
 
-#: Arrow's parquet reader starts background threads (pre-buffering, column decoding) that can still be
-#: alive when a short job's interpreter exits, and abort it with "terminate called without an active
-#: exception" (apache/arrow#34314; seen twice in our workflow tests). The tables are small: read them
-#: on the calling thread only.
-_READ_OPTIONS = {"use_threads": False, "pre_buffer": False}
+#: ``pq.read_table`` and ``pd.read_parquet`` go through Arrow's dataset scanner, which starts a
+#: native worker thread even with ``use_threads=False``; a short job's interpreter can exit while it is
+#: still joinable and abort with "terminate called without an active exception" (apache/arrow#34314,
+#: #39862; seen in our workflow tests even after the scanner's own threads were turned off). A sealed
+#: file is already in memory: the plain single-file reader decodes it on the calling thread only.
+def _arrow_table(data: bytes) -> pa.Table:
+    return pq.ParquetFile(pa.BufferReader(data)).read(use_threads=False)
 
 
 def read_table(path: PathLike) -> pd.DataFrame:
     """A table written by :func:`write_table`, checked against its checksum first."""
-    return pd.read_parquet(_bytes_io.BytesIO(verified_bytes(path)), **_READ_OPTIONS)
+    return _arrow_table(verified_bytes(path)).to_pandas(use_threads=False)
 
 
 def read_tables(paths: Iterable[PathLike]) -> pd.DataFrame:
@@ -239,7 +240,7 @@ def read_bank(path: PathLike) -> list[Pile]:
     """Every pile of a bank file; DamagedFileError for a damaged file, PileFileError for a foreign one."""
     data = verified_bytes(path)
     try:
-        table = pq.read_table(pa.BufferReader(data), **_READ_OPTIONS)
+        table = _arrow_table(data)
     except Exception as exc:  # pyarrow raises several types for damaged files
         raise PileFileError(f"{path}: not a readable parquet file ({exc})") from exc
     metadata = table.schema.metadata or {}
