@@ -83,6 +83,7 @@ properties:
       insert_interval: {type: number, exclusiveMinimum: 0}
       simulate_free_fall: {type: boolean}
       relax_dt_safety: {type: [number, "null"], exclusiveMinimum: 0, exclusiveMaximum: 1}
+      rain_dt_safety: {type: [number, "null"], exclusiveMinimum: 0, exclusiveMaximum: 1}
       equilibrium: {$ref: "#/$defs/equilibrium"}
   discharge:
     description: pilesim.discharge.DischargeProtocol

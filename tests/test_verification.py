@@ -128,3 +128,24 @@ def test_the_relaxation_keeps_the_rain_bit_identical():
     assert base.meta["heap_counts"] == other.meta["heap_counts"]
     assert other.meta["dt"] == pytest.approx(2 * base.meta["dt"])
     assert base.meta["equilibrium"] and other.meta["equilibrium"]
+
+
+def test_the_rain_takes_its_own_step_and_the_relaxation_keeps_its_own():
+    from pilesim.deposition import DepositionProtocol, deposit
+
+    short = dict(min_layers=3, max_layers=4)
+    base = deposit(10.0, 3, protocol=DepositionProtocol(**short))
+    rain = deposit(10.0, 3, protocol=DepositionProtocol(**short, rain_dt_safety=0.16))
+    assert rain.meta["rain_dt"] == pytest.approx(2 * base.meta["rain_dt"])
+    assert rain.meta["dt"] == base.meta["dt"]  # the relaxation's 0.24, whatever the rain's step
+    assert rain.meta["rain_steps"] < base.meta["rain_steps"]
+    assert rain.meta["equilibrium"] and base.meta["equilibrium"]
+
+
+def test_a_rain_step_study_compares_independent_rains():
+    from pilesim.verification.dt_observables import rain_dt_observables, verdict
+
+    t = rain_dt_observables({10.0: 4}, (0.08, 0.16), seed=2, replicates=50)
+    assert set(t["observable"]) == {"N", "mean_h_over_L", "sigma_h_over_L", "F(N)"}
+    assert t[t["dt_safety"] == 0.08]["indistinguishable"].all()
+    assert len(verdict(t, "cpu_s_per_pile")) == 2

@@ -48,6 +48,8 @@ class DepositionProtocol:
     bank agree with the 0.04 reference at every step; the few piles of L = 75 flag one height
     observable at every step, 0.08 included (a fluctuation of the reference), and N too at 0.32.
     Hence 0.24, as for the discharges: 1.6x cheaper piles.
+    ``rain_dt_safety``: the rain's own step, likewise (None: ``Params.dt_safety``, 0.08): its
+    study rains independent piles at each step (results/verification/dt_rain.csv).
     """
 
     grains_per_layer: int | None = None
@@ -61,6 +63,7 @@ class DepositionProtocol:
     insert_interval: float = 0.25
     simulate_free_fall: bool = False
     relax_dt_safety: float | None = 0.24
+    rain_dt_safety: float | None = None
     equilibrium: EquilibriumCriteria = field(default_factory=EquilibriumCriteria)
 
     def __post_init__(self) -> None:
@@ -77,6 +80,7 @@ class DepositionProtocol:
         if not (self.insert_margin >= 0 and self.insert_interval > 0):
             raise ValueError("DepositionProtocol.insert_margin must be >= 0 and insert_interval > 0")
         check_stage_dt_safety("DepositionProtocol.relax_dt_safety", self.relax_dt_safety)
+        check_stage_dt_safety("DepositionProtocol.rain_dt_safety", self.rain_dt_safety)
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -166,6 +170,8 @@ def deposit(
         capacity=4 * per_layer,
     )
 
+    base = sim.dt  # Params.dt_safety of the bound, or the explicit Params.dt (which every stage keeps)
+    _stage_step(sim, params, base, protocol.rain_dt_safety)
     pending = _Pending()
     skipped = [0.0]  # grain-steps of free fall not simulated
     counts: list[int] = []
@@ -194,8 +200,7 @@ def deposit(
         horizon = min(horizon, _next_due(sim, pending, g, protocol))
         sim.run(max(horizon - sim.time, sim.dt))
     rain_steps, rain_time, rain_dt = sim.steps_done, sim.time, sim.dt
-    if protocol.relax_dt_safety not in (None, params.dt_safety) and params.dt is None:
-        sim.set_time_step(sim.dt * protocol.relax_dt_safety / params.dt_safety)
+    _stage_step(sim, params, base, protocol.relax_dt_safety)
     reached, figures = relax(sim, protocol.equilibrium)
     if not reached:
         warnings.warn(
@@ -231,6 +236,13 @@ def deposit(
     pile = Pile.from_simulation(sim, meta)
     pile.timing["wall_s"] = time.perf_counter() - wall0
     return pile
+
+
+def _stage_step(sim: Simulation, params: Params, base: float, dt_safety: float | None) -> None:
+    """Give the stage its own step, ``dt_safety`` of the bound (None, or an explicit Params.dt: the base step)."""
+    step = base if dt_safety is None or params.dt is not None else base * dt_safety / params.dt_safety
+    if step != sim.dt:
+        sim.set_time_step(step)
 
 
 def _stationary(counts: list[int], protocol: DepositionProtocol) -> bool:

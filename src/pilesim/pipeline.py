@@ -584,8 +584,12 @@ def verification_dt_stage_length(
     out: str,
 ) -> None:
     """One stage's own time step at one L: "discharge" (one bank, its discharges at every step) or
-    "relaxation" (one rain, relaxed at every step)."""
-    from .verification.dt_observables import discharge_dt_observables, relaxation_dt_observables
+    "relaxation" (one rain, relaxed at every step) or "rain" (independent rains, each relaxed at its default)."""
+    from .verification.dt_observables import (
+        discharge_dt_observables,
+        rain_dt_observables,
+        relaxation_dt_observables,
+    )
 
     lengths = {float(length): int(piles)}
     if stage == "discharge":
@@ -599,7 +603,8 @@ def verification_dt_stage_length(
             bank_params=make_params(physics),
         )
     else:
-        table = relaxation_dt_observables(
+        study = relaxation_dt_observables if stage == "relaxation" else rain_dt_observables
+        table = study(
             lengths, dt_safeties, int(seed), int(replicates), make_params(physics), make_deposition(deposition)
         )
     _verification_table(f"dt_{stage} L={length:g}", table, out)

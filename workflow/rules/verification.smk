@@ -171,7 +171,7 @@ rule verification_dt_stage_length:
     benchmark:
         "benchmarks/verification/dt_{stage}_L{L}.tsv"
     wildcard_constraints:
-        stage="discharge|relaxation",
+        stage="discharge|relaxation|rain",
     params:
         length=lambda wc: float(wc.L),
         piles=lambda wc: dt_piles(wc.L),
@@ -200,7 +200,7 @@ rule verification_dt_stage:
     benchmark:
         "benchmarks/verification/dt_{stage}.tsv"
     wildcard_constraints:
-        stage="discharge|relaxation",
+        stage="discharge|relaxation|rain",
     script:
         "../scripts/verification_dt_stage.py"
 
@@ -262,5 +262,5 @@ rule verification:
         rules.verification_dt_observables.output,
         expand(
             "results/verification/dt_{stage}_verdict.csv",
-            stage=["discharge", "relaxation"],
+            stage=["discharge", "relaxation", "rain"],
         ),

@@ -384,17 +384,42 @@ def relaxation_dt_observables(
     every ``relax_dt_safety``, against the finest. Observables of a bank: N, and the centre height
     h/L of the pile (its mean and spread over piles: the clogged side of Figs 3-4 is made of it).
     Paired like :func:`discharge_dt_observables`; ``cpu_s_per_pile`` is the CPU of one deposition."""
+    return _deposition_dt_observables(
+        "relax_dt_safety", piles_per_length, relax_dt_safeties, seed, replicates, params, protocol
+    )
+
+
+def rain_dt_observables(
+    piles_per_length: dict[float, int],
+    rain_dt_safeties,
+    seed: int = 1,
+    replicates: int = 200,
+    params: Params | None = None,
+    protocol: DepositionProtocol | None = None,
+) -> pd.DataFrame:
+    """The rain's own time step (the relaxation at its own default): the observables of
+    :func:`relaxation_dt_observables`. The rains at two steps are different piles (the impacts are
+    chaotic), so the samples are independent; drawing the same pile indices in both only pairs
+    the bootstrap replicates, whose differences then have the spread of two independent means."""
+    return _deposition_dt_observables(
+        "rain_dt_safety", piles_per_length, rain_dt_safeties, seed, replicates, params, protocol
+    )
+
+
+def _deposition_dt_observables(
+    field: str, piles_per_length, dt_safeties, seed: int, replicates: int, params, protocol
+) -> pd.DataFrame:
     from ..discharge import centre_height
 
     params = params or Params()
     protocol = protocol or DepositionProtocol()
-    steps = sorted(relax_dt_safeties)
+    steps = sorted(dt_safeties)
     rows = []
     for length, piles in piles_per_length.items():
         length = float(length)
         per = {}
         for s in steps:
-            proto = dataclasses.replace(protocol, relax_dt_safety=s)
+            proto = dataclasses.replace(protocol, **{field: s})
             t0 = time.process_time()
             ns, hs = [], []
             error = ""
