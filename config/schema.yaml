@@ -37,6 +37,16 @@ properties:
       min: {type: number, minimum: 0}
       max: {type: number, minimum: 0}
       step: {type: number, exclusiveMinimum: 0}
+      refine:
+        description: >-
+          widths added inside each L's peak window after the coarse grid is discharged: every
+          step within half_width of the coarse w of largest sigma_h (null = the coarse grid only)
+        type: ["object", "null"]
+        additionalProperties: false
+        required: [step, half_width]
+        properties:
+          step: {type: number, exclusiveMinimum: 0, description: "divides widths.step a whole number of times"}
+          half_width: {type: number, exclusiveMinimum: 0}
   piles:
     description: bank piles per L (a multiple of chunk_size)
     type: object
@@ -126,6 +136,19 @@ properties:
       dt_piles: {type: array, items: {type: integer, minimum: 2}}
       pile_count_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
       pile_count_piles: {type: array, items: {type: integer, minimum: 2}}
+      refine_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
+      refine_piles: {type: array, items: {type: integer, minimum: 2}}
+      refine_grids:
+        description: named width grids, each as the top-level widths (with or without refine)
+        type: object
+        additionalProperties:
+          type: object
+          required: [min, max, step]
+          properties:
+            min: {type: number, minimum: 0}
+            max: {type: number, minimum: 0}
+            step: {type: number, exclusiveMinimum: 0}
+            refine: {type: ["object", "null"]}
       dt_safeties: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
       dt_stage_safeties: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
   limits:

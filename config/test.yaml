@@ -1,6 +1,6 @@
 # Tiny, for CI: every rule runs, all five figures are drawn, in about a minute.
 lengths: [10, 15]
-widths: {min: 1.0, max: 6.0, step: 1.0}
+widths: {min: 1.0, max: 6.0, step: 1.0, refine: {step: 0.5, half_width: 1.0}}
 piles: {10: 4, 15: 4}
 chunk_size: 2
 seed: 7
@@ -27,3 +27,8 @@ verification:
   dt_stage_safeties: [0.04, 0.16]
   pile_count_lengths: [10]
   pile_count_piles: [2]
+  refine_lengths: [15]
+  refine_piles: [4]
+  refine_grids:
+    uniform_0.5: {min: 1.0, max: 4.0, step: 0.5}
+    refined_1.0_0.5: {min: 1.0, max: 4.0, step: 1.0, refine: {step: 0.5, half_width: 1.0}}

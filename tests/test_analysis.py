@@ -66,3 +66,34 @@ def test_height_statistics_resample_piles_and_bracket_the_estimate():
     assert t.loc[1.0, "sigma_h_over_L"] == 0.0 and t.loc[5.0, "sigma_h_over_L"] > 0.2
     assert t.loc[5.0, "mean_lo"] <= t.loc[5.0, "mean_h_over_L"] <= t.loc[5.0, "mean_hi"]
     assert reps[20.0].shape == (400, 3)
+
+
+def test_refinement_adds_the_fine_widths_around_the_coarse_maximum():
+    from pilesim.analysis.refinement import refined_widths
+
+    w = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+    top, added = refined_widths(w, [0.1, 0.1, 0.3, 0.6, 0.2, 0.0], 1.0, 6.0, 0.2, 1.0)
+    assert top == 4.0
+    # 3.0 ... 5.0 on the 0.2 grid, less the coarse 3, 4 and 5
+    assert added == [3.2, 3.4, 3.6, 3.8, 4.2, 4.4, 4.6, 4.8]
+    # at an end of the grid the window is cut there, not shifted
+    assert refined_widths(w, [0.0, 0.0, 0.0, 0.0, 0.1, 0.5], 1.0, 6.0, 0.5, 1.0) == (6.0, [5.5])
+    # no peak (every pile drained, or a NaN column): nothing to refine
+    assert refined_widths(w, [0.0] * 6, 1.0, 6.0, 0.2, 1.0) == (None, [])
+    assert refined_widths(w, [np.nan] * 6, 1.0, 6.0, 0.2, 1.0) == (None, [])
+
+
+def test_refinement_reads_sigma_h_of_the_coarse_discharges():
+    from pilesim.analysis.refinement import coarse_sigma
+
+    d = pd.DataFrame(
+        {
+            "L": 10.0,
+            "pile_id": [0, 1, 2, 0, 1, 2],
+            "w": [1.0, 1.0, 1.0, 2.0, 2.0, 2.0],
+            "centre_height_over_L": [0.5, 0.7, 0.9, 0.1, 0.1, 0.1],
+        }
+    )
+    w, sigma = coarse_sigma(d, 10.0)
+    assert list(w) == [1.0, 2.0]
+    assert sigma == pytest.approx([0.2, 0.0])

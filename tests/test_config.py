@@ -86,11 +86,13 @@ def test_every_default_has_one_source():
 
 def test_rules_read_no_fallback_defaults():
     # defaults live in the package: a rule file that writes `.get(key, literal)` would be a second source
+    # (a checkpoint's `.get(L=...)` names wildcards, not a fallback)
+    import re
     from pathlib import Path
 
     rules = Path(__file__).resolve().parents[1] / "workflow" / "rules"
     for path in rules.glob("*.smk"):
-        assert ".get(" not in path.read_text(), path.name
+        assert not re.search(r"\.get\([^()=]*,", path.read_text()), path.name
 
 
 def test_the_default_study_states_only_its_own_choices():
@@ -164,6 +166,27 @@ def test_the_same_values_in_another_key_order_resolve_to_the_same_spelling():
         ({"figures": {"fig1": {"outcomes": ["clog", "jam", "collapse"]}}}, "figures.fig1.outcomes", "not among"),
         ({"figures": {"fig1": {"length": 75}}}, "figures.fig1.length", "not among the lengths run"),
         ({"lengths": [10, 10.00001], "piles": {10: 4, 10.00001: 4}}, "lengths", "L10"),
+        # a refinement off the coarse grid's points, or no finer than it
+        (
+            {"widths": {"min": 1.0, "max": 6.0, "step": 1.0, "refine": {"step": 0.3, "half_width": 1}}},
+            "widths.refine",
+            "whole number",
+        ),
+        (
+            {"widths": {"min": 1.0, "max": 6.0, "step": 1.0, "refine": {"step": 1.0, "half_width": 1}}},
+            "widths.refine",
+            "in (0",
+        ),
+        (
+            {"widths": {"min": 1.0, "max": 6.0, "step": 1.0, "refine": {"step": 0.5, "half_width": 0.2}}},
+            "widths.refine",
+            ">= widths.refine.step",
+        ),
+        (
+            {"widths": {"min": 1.0, "max": 6.0, "step": 1.0, "refine": {"step": 1e-5, "half_width": 1}}},
+            "widths.refine",
+            "limits.max_widths",
+        ),
     ],
 )
 def test_unrunnable_values_are_refused_naming_the_key_and_the_range(changes, key, admissible):
@@ -228,7 +251,7 @@ def test_config_readme_describes_every_key_with_the_package_default():
 
     def leaves(d, prefix=""):
         for k, v in d.items():
-            if isinstance(v, dict) and k not in ("style", "piles"):
+            if isinstance(v, dict) and k not in ("style", "piles", "refine_grids"):
                 yield from leaves(v, f"{prefix}{k}.")
             else:
                 yield f"{prefix}{k}", v

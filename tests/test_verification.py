@@ -149,3 +149,18 @@ def test_a_rain_step_study_compares_independent_rains():
     assert set(t["observable"]) == {"N", "mean_h_over_L", "sigma_h_over_L", "F(N)"}
     assert t[t["dt_safety"] == 0.08]["indistinguishable"].all()
     assert len(verdict(t, "cpu_s_per_pile")) == 2
+
+
+def test_a_refined_grid_finds_the_fine_grids_peak_with_fewer_discharges():
+    from pilesim.verification.refinement import refinement_markdown, refinement_study
+
+    grids = {
+        "uniform_0.5": {"min": 1.0, "max": 4.0, "step": 0.5},
+        "refined": {"min": 1.0, "max": 4.0, "step": 1.0, "refine": {"step": 0.5, "half_width": 1.0}},
+    }
+    t = refinement_study({15.0: 6}, grids, seed=3, replicates=50).set_index("grid")
+    fine, refined = t.loc["uniform_0.5"], t.loc["refined"]
+    assert refined["widths"] < fine["widths"] and refined["cpu_s_per_pile"] < fine["cpu_s_per_pile"]
+    # the refined widths are a subset of the fine grid: the same discharges, the same peak
+    assert fine["w_c_lo"] <= refined["w_c"] <= fine["w_c_hi"]
+    assert "| 15 | refined |" in refinement_markdown(t.reset_index())

@@ -402,3 +402,23 @@ def test_cheap_rules_are_local_and_the_slurm_profile_leaves_account_and_partitio
     assert not (REPO / "workflow" / "envs").exists() and "conda:" not in "".join(
         p.read_text() for p in (REPO / "workflow" / "rules").glob("*.smk")
     )
+
+
+def test_the_refinement_adds_widths_inside_each_peak_window(project):
+    import json
+
+    from pilesim.config import width_grid
+    from pilesim.io import read_table
+
+    cfg = yaml.safe_load((project / "config" / "test.yaml").read_text())
+    coarse = width_grid(cfg["widths"])
+    heights = read_table(project / "results" / "statistics" / "heights.parquet")
+    for length in cfg["lengths"]:
+        choice = json.loads((project / "results" / f"L{length}" / "refined_widths.json").read_text())
+        run = sorted(heights[heights["L"] == length]["w"])
+        assert run == sorted(coarse + choice["added"])  # every added width is discharged and analysed
+        if choice["peak_w"] is not None:
+            assert all(
+                abs(w - choice["peak_w"]) <= cfg["widths"]["refine"]["half_width"] + 1e-9 for w in choice["added"]
+            )
+    assert any(json.loads(p.read_text())["added"] for p in (project / "results").glob("L*/refined_widths.json"))

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .analysis import fits, statistics
+from .analysis.refinement import width_grid
 from .deposition import DepositionProtocol
 from .discharge import DischargeProtocol
 from .params import Params
@@ -121,15 +122,6 @@ def format_length(length: float) -> str:
     return format_width(length).removesuffix(".0")
 
 
-def width_grid(widths: dict[str, float]) -> list[float]:
-    """min, min + step, ..., max (max included when on the grid)."""
-    lo, hi, step = float(widths["min"]), float(widths["max"]), float(widths["step"])
-    if step <= 0 or hi < lo:
-        raise ValueError("widths: need step > 0 and max >= min")
-    count = int(math.floor((hi - lo) / step + 1e-9)) + 1
-    return [round(lo + i * step, 6) for i in range(count)]
-
-
 def pile_chunks(piles: int, chunk_size: int) -> list[list[int]]:
     """Pile ids per chunk: chunk k holds [k c, (k + 1) c)."""
     return [list(range(k, min(k + chunk_size, piles))) for k in range(0, piles, chunk_size)]
@@ -187,6 +179,7 @@ def _named(key, fn, *args):
 def resolve(config: dict[str, Any]) -> dict[str, Any]:
     """The whole configuration with every default filled in from its one source."""
     out = {k: config[k] for k in ("lengths", "widths", "piles", "chunk_size", "seed")}
+    out["widths"] = {**config["widths"], "refine": config["widths"].get("refine")}  # None: the coarse grid only
     out["params"] = _named("params", make_params, config.get("params"))
     out["deposition"] = _named("deposition", make_deposition, config.get("deposition"))
     out["discharge"] = _named("discharge", make_discharge, config.get("discharge"))
@@ -291,6 +284,23 @@ def check_config(config: dict[str, Any]) -> dict[str, Any]:
     names = [format_width(x) for x in width_grid(w)]
     if len(set(names)) != len(names):
         raise ValueError("config key 'widths': the step is finer than 1e-4, widths would share a name")
+    refine = w.get("refine")
+    if refine is not None:
+        from .analysis.refinement import check_refinement
+
+        fine, half = (_finite_number(f"widths.refine.{k}", refine[k]) for k in ("step", "half_width"))
+        try:
+            check_refinement(step, fine, half)
+        except ValueError as exc:
+            raise ValueError(f"config key 'widths.refine': {exc}") from None
+        most = count + int(math.floor(2 * half / fine + 1e-9)) + 1
+        if most > limits.max_widths:
+            raise ValueError(
+                f"config key 'widths.refine': up to {most} widths per L with the refinement is above "
+                f"limits.max_widths = {limits.max_widths}; {lift}"
+            )
+        if fine < 1e-4:
+            raise ValueError("config key 'widths.refine.step': finer than 1e-4, widths would share a name")
     # piles: whole chunks, within the limit
     chunk = int(config["chunk_size"])
     for length in lengths:
@@ -323,6 +333,21 @@ def check_config(config: dict[str, Any]) -> dict[str, Any]:
             f"config key 'verification.dt_piles': {len(verify['dt_piles'])} entries for "
             f"{len(verify['dt_lengths'])} dt_lengths; give one pile count per length"
         )
+    if len(verify["refine_lengths"]) != len(verify["refine_piles"]):
+        raise ValueError(
+            f"config key 'verification.refine_piles': {len(verify['refine_piles'])} entries for "
+            f"{len(verify['refine_lengths'])} refine_lengths; give one pile count per length"
+        )
+    for name, grid in verify["refine_grids"].items():
+        if grid.get("refine"):
+            from .analysis.refinement import check_refinement
+
+            try:
+                check_refinement(
+                    float(grid["step"]), float(grid["refine"]["step"]), float(grid["refine"]["half_width"])
+                )
+            except ValueError as exc:
+                raise ValueError(f"config key 'verification.refine_grids.{name}': {exc}") from None
     if len(verify["pile_count_lengths"]) != len(verify["pile_count_piles"]):
         raise ValueError(
             f"config key 'verification.pile_count_piles': {len(verify['pile_count_piles'])} entries for "

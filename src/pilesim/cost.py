@@ -85,6 +85,14 @@ class Calibration:
             "deposit_chunk": float(dep["max_rss"].max()) if len(dep) else np.nan,
             "discharge_chunk": float(dis["max_rss"].max()) if len(dis) else np.nan,
         }
+        # where sigma_h peaks at each calibrated L: where a refinement (widths.refine) adds its widths
+        heights = results / "statistics" / "heights.parquet"
+        self.peak_widths = {}
+        if heights.exists():
+            h = read_tables([heights])
+            for length, g in h.groupby("L"):
+                if (g["sigma_h_over_L"] > 0).any():
+                    self.peak_widths[float(length)] = float(g.loc[g["sigma_h_over_L"].idxmax(), "w"])
         bank_bytes = sum(f.stat().st_size for f in results.glob("L*/piles/chunk*.parquet"))
         self.bank_bytes_per_grain = bank_bytes / max(int(self.banks["N"].sum()), 1)
         rows = len(self.discharges)
@@ -127,8 +135,25 @@ class Calibration:
         return (1 - f) * self.discharge_fits[float(lo)](length) + f * self.discharge_fits[float(hi)](length)
 
 
+def widths_at(config: dict, cal: Calibration, length: float) -> list[float]:
+    """The widths a configuration discharges at L: its coarse grid and, with widths.refine, the widths
+    its refinement would add around the calibration run's sigma_h peak at the nearest calibrated L
+    (the coarse point nearest to that peak standing for the coarse maximum)."""
+    from .analysis.refinement import refined_widths
+
+    grid = width_grid(config["widths"])
+    refine = config["widths"].get("refine")
+    if not refine or not cal.peak_widths:
+        return grid
+    nearest = min(cal.peak_widths, key=lambda x: abs(x - length))
+    top = min(grid, key=lambda w: abs(w - cal.peak_widths[nearest]))
+    marker = [1.0 if w == top else 0.0 for w in grid]
+    lo, hi = float(config["widths"]["min"]), float(config["widths"]["max"])
+    _, added = refined_widths(grid, marker, lo, hi, float(refine["step"]), float(refine["half_width"]))
+    return sorted(grid + added)
+
+
 def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) -> dict:
-    widths = width_grid(config["widths"])
     size = int(config["chunk_size"])
     per_length = []
     core_s = 0.0
@@ -140,6 +165,7 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) ->
     for length in config["lengths"]:
         length = float(length)
         n_piles = piles_for(config, length)
+        widths = widths_at(config, cal, length)
         chunks = len(pile_chunks(n_piles, size))
         dep = n_piles * cal.deposit_per_pile(length) + chunks * cal.overhead
         dis_chunk = [size * cal.discharge_per_pile(length, w) + cal.overhead for w in widths]
@@ -155,6 +181,7 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) ->
             {
                 "L": length,
                 "piles": n_piles,
+                "widths": len(widths),
                 "chunks": chunks,
                 "grains_per_pile": grains,
                 "deposit_core_h": dep / 3600,

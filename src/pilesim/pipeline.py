@@ -270,6 +270,31 @@ def concat_tables(inputs: Sequence[str], out: str) -> None:
     write_table(read_tables(inputs), out)
 
 
+def refine_widths(coarse: Sequence[str], length: float, widths: dict, out: str) -> None:
+    """The widths added at L inside its peak window, from sigma_h(w) of the coarse discharges
+    (``widths``: the configuration's, with its ``refine``); a JSON record of the choice."""
+    from .analysis import refinement
+
+    refine = widths["refine"]
+    w, sigma = refinement.coarse_sigma(read_tables(coarse), float(length))
+    top, added = refinement.refined_widths(
+        w, sigma, float(widths["min"]), float(widths["max"]), float(refine["step"]), float(refine["half_width"])
+    )
+    log.info("L = %g: coarse sigma_h/L largest at w = %s; %d widths added: %s", length, top, len(added), added)
+    write_json(
+        {
+            "L": float(length),
+            "coarse_widths": [float(x) for x in w],
+            "coarse_sigma_h_over_L": [float(x) for x in sigma],
+            "peak_w": top,
+            "step": float(refine["step"]),
+            "half_width": float(refine["half_width"]),
+            "added": added,
+        },
+        out,
+    )
+
+
 def cdf(discharges: Sequence[str], out: str) -> None:
     d = read_tables(discharges)
     write_table(statistics.cdf_table(d), out)
@@ -617,6 +642,42 @@ def verification_dt_stage(
     discharge or per pile."""
     cpu = "cpu_s_per_discharge" if stage == "discharge" else "cpu_s_per_pile"
     verification_dt_observables(tables, out, verdict_out, figures, cpu)
+
+
+def verification_refinement_length(
+    length: float,
+    piles: int,
+    grids: dict,
+    seed: int,
+    replicates: int,
+    confidence: float,
+    protocol: dict,
+    statistics: dict,
+    out: str,
+) -> None:
+    """What a refined width grid buys at one L (:mod:`pilesim.verification.refinement`)."""
+    from .verification.refinement import refinement_study
+
+    table = refinement_study(
+        {float(length): int(piles)},
+        grids,
+        int(seed),
+        int(replicates),
+        float(confidence),
+        protocol=make_discharge(protocol),
+        model=statistics["peak"],
+        window=statistics["peak_window"],
+    )
+    _verification_table(f"refinement L={length:g}", table, out)
+
+
+def verification_refinement(tables: Sequence[str], out_csv: str, out_md: str) -> None:
+    from .verification.refinement import refinement_markdown
+
+    table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
+    table["flag"] = table["flag"].fillna("")
+    write_csv(table, out_csv)
+    write_text(refinement_markdown(table), out_md)
 
 
 def verification_pile_count(

@@ -2,6 +2,7 @@
 # default from its one source, pilesim.config), one spelling per width and
 # length, the chunk lists, and the wildcard constraints.
 from pilesim.core import kernel_hash
+from pilesim.io import read_json
 from pilesim.config import (
     check_config,
     figure_length,
@@ -19,7 +20,8 @@ RESOLVED = check_config(config)
 config.update(RESOLVED)
 
 LENGTHS = [format_length(length) for length in RESOLVED["lengths"]]
-WIDTHS = [format_width(w) for w in width_grid(RESOLVED["widths"])]
+WIDTHS = [format_width(w) for w in width_grid(RESOLVED["widths"])]  # the coarse grid
+REFINE = RESOLVED["widths"]["refine"]
 PHYSICS = RESOLVED["params"]
 DEPOSITION = RESOLVED["deposition"]
 DISCHARGE = RESOLVED["discharge"]
@@ -66,11 +68,32 @@ def bank_chunks(wildcards):
     )
 
 
-def discharge_chunks(wildcards):
+def coarse_chunks(wildcards):
+    """The discharges of every pile on the coarse grid at one L."""
     return expand(
         "results/L{L}/discharge/w{w}/chunk{k}.parquet",
         L=wildcards.L,
         w=WIDTHS,
+        k=chunk_ids(wildcards.L),
+    )
+
+
+def widths_at(length):
+    """Every width discharged at L, in order: the coarse grid and, with widths.refine, the widths its
+    checkpoint added inside the peak window (known once the coarse discharges are done).
+    """
+    if REFINE is None:
+        return WIDTHS
+    choice = checkpoints.discharge_refine_widths.get(L=length).output[0]
+    added = [format_width(w) for w in read_json(choice)["added"]]
+    return sorted(WIDTHS + added, key=float)
+
+
+def discharge_chunks(wildcards):
+    return expand(
+        "results/L{L}/discharge/w{w}/chunk{k}.parquet",
+        L=wildcards.L,
+        w=widths_at(wildcards.L),
         k=chunk_ids(wildcards.L),
     )
 
@@ -86,7 +109,7 @@ def timing_tables(stage):
     return [
         f"benchmarks/timing/discharge/L{L}_w{w}_chunk{k}.parquet"
         for L in LENGTHS
-        for w in WIDTHS
+        for w in widths_at(L)
         for k in chunk_ids(L)
     ]
 
@@ -97,6 +120,16 @@ DT_LENGTHS = [format_length(length) for length in VERIFY["dt_lengths"]]
 def dt_piles(length):
     """Piles of the time-step study at one of its lengths (dt_lengths and dt_piles pair up)."""
     return dict(zip(DT_LENGTHS, VERIFY["dt_piles"]))[format_length(float(length))]
+
+
+REFINE_LENGTHS = [format_length(length) for length in VERIFY["refine_lengths"]]
+
+
+def refine_piles(length):
+    """Piles of the refinement study at one of its lengths."""
+    return dict(zip(REFINE_LENGTHS, VERIFY["refine_piles"]))[
+        format_length(float(length))
+    ]
 
 
 def shown_length(key):

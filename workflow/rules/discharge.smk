@@ -21,6 +21,24 @@ rule discharge_chunk:
         "../scripts/discharge.py"
 
 
+# Widths where they matter (widths.refine): once every pile is discharged on the coarse grid,
+# sigma_h(w) there says where the peak is, and the finer widths around it join the grid of that L.
+checkpoint discharge_refine_widths:
+    input:
+        coarse_chunks,
+    output:
+        "results/L{L}/refined_widths.json",
+    log:
+        "logs/discharge/L{L}_refine_widths.log",
+    benchmark:
+        "benchmarks/discharge/L{L}_refine_widths.tsv"
+    params:
+        length=lambda wc: float(wc.L),
+        widths=RESOLVED["widths"],
+    script:
+        "../scripts/refine_widths.py"
+
+
 rule discharge_table:
     input:
         discharge_chunks,

@@ -171,7 +171,10 @@ def peak_flag(w, sigma, fit: PeakFit, lo: float, hi: float) -> str:
     sigma = np.asarray(sigma, float)
     good = np.isfinite(sigma)
     w, sigma = w[good], sigma[good]
-    step = float(np.min(np.diff(np.unique(w)))) if w.size > 1 else 1.0
+    # the coarsest spacing of the fitted points: on a refined grid the fit still leans on coarse
+    # points at the ends of its window, and a noisy maximum on the fine points may sit a fine step away
+    inside = np.unique(w[(w >= fit.w_lo - 1e-9) & (w <= fit.w_hi + 1e-9)])
+    step = float(np.max(np.diff(inside))) if inside.size > 1 else 1.0
     top = float(w[int(np.argmax(sigma))])
     if abs(fit.centre - top) > step + 1e-9:
         return f"centre {fit.centre:.2f} is more than one step ({step:g}) from the sampled maximum at w = {top:g}"

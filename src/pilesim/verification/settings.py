@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 
 @dataclass(frozen=True)
@@ -19,7 +19,9 @@ class VerificationSettings:
     step (the discharges of one bank; the relaxation after one rain), at the same
     lengths and piles;
     ``pile_count_*``: the lengths and piles per length of the pile-count study
-    (N under each open choice of the deposition protocol)."""
+    (N under each open choice of the deposition protocol); ``refine_*``: the lengths, piles per
+    length and width grids of the study of what a refined grid buys (each grid as the
+    configuration's ``widths``)."""
 
     length: float = 25.0
     piles: int = 8
@@ -38,6 +40,15 @@ class VerificationSettings:
     dt_stage_safeties: tuple[float, ...] = (0.04, 0.08, 0.12, 0.16, 0.24, 0.32)
     pile_count_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
     pile_count_piles: tuple[int, ...] = (16, 8, 4)
+    refine_lengths: tuple[float, ...] = (50.0, 75.0)
+    refine_piles: tuple[int, ...] = (32, 16)
+    refine_grids: dict = field(
+        default_factory=lambda: {
+            "uniform_0.5": {"min": 1.0, "max": 7.0, "step": 0.5},
+            "uniform_0.2": {"min": 1.0, "max": 7.0, "step": 0.2},
+            "refined_1.0_0.2": {"min": 1.0, "max": 7.0, "step": 1.0, "refine": {"step": 0.2, "half_width": 1.0}},
+        }
+    )
 
 
 DEFAULTS = VerificationSettings()

@@ -1,0 +1,5 @@
+# Thin: unpack snakemake, call pilesim; a failure's traceback goes into the job's log.
+from pilesim import pipeline
+
+with pipeline.logged(snakemake.log[0]):
+    pipeline.verification_refinement(list(snakemake.input), snakemake.output.csv, snakemake.output.md)
