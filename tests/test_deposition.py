@@ -59,7 +59,7 @@ def test_skipping_the_free_fall_changes_nothing_where_trajectories_compare(lengt
     # two layers: the grains land and settle; inserting them late at their exact
     # free-fall state only changes round-off (amplified to ~1e-7 by the contacts). Relaxed at the
     # rain's step: what is compared is the shortcut, not how a coarser relaxation amplifies round-off
-    rain = DepositionProtocol(max_layers=2, relax_dt_safety=None)
+    rain = DepositionProtocol(max_layers=2, relax_dt_safety=None, rain_dt_safety=None)
     a = deposit(length, 7, protocol=rain)
     b = deposit(length, 7, protocol=dataclasses.replace(rain, simulate_free_fall=True))
     assert a.n == b.n
@@ -117,5 +117,7 @@ def test_the_worst_rain_impact_of_the_paper_fits_inside_the_overlap_guard():
     # L = 125, pile 10: the second layer lands at 15.8 d/t on grains resting on the floor and a
     # grain is squeezed by 0.255 of a diameter (it stopped the run under the old 0.25 guard); a lone
     # head-on impact at that speed on a grain held fixed would reach v0 / (e omega0) = 0.18 only
-    pile = deposit(125.0, 2010, protocol=DepositionProtocol(max_layers=3, min_layers=3), pile_id=10)
+    # (the scene as found: the rain at 0.08 of the stability bound, where it was found)
+    rain = DepositionProtocol(max_layers=3, min_layers=3, rain_dt_safety=0.08)
+    pile = deposit(125.0, 2010, protocol=rain, pile_id=10)
     assert 0.25 < pile.meta["peak_overlap"] < Params().max_overlap < 0.3

@@ -134,7 +134,7 @@ def test_the_rain_takes_its_own_step_and_the_relaxation_keeps_its_own():
     from pilesim.deposition import DepositionProtocol, deposit
 
     short = dict(min_layers=3, max_layers=4)
-    base = deposit(10.0, 3, protocol=DepositionProtocol(**short))
+    base = deposit(10.0, 3, protocol=DepositionProtocol(**short, rain_dt_safety=0.08))
     rain = deposit(10.0, 3, protocol=DepositionProtocol(**short, rain_dt_safety=0.16))
     assert rain.meta["rain_dt"] == pytest.approx(2 * base.meta["rain_dt"])
     assert rain.meta["dt"] == base.meta["dt"]  # the relaxation's 0.24, whatever the rain's step

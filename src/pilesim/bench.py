@@ -1,7 +1,8 @@
 """``python -m pilesim.bench``: the standard scene, one JSON line on stdout.
 
 Scene: an L = 75 pile of about 500 grains at rest (``data/bench_pile_L75.parquet``,
-made by ``pilesim.deposit(75, seed=1)``; ``--rebuild-fixture`` makes it again),
+made by ``pilesim.deposit(75, seed=1)`` with every stage at ``Params.dt_safety``, the first
+landing's steps; ``--rebuild-fixture`` makes it again, bit-identical),
 a hole of width 5 opened at the centre, 100 000 steps at dt = 1e-3, one core.
 Compile time is measured separately and excluded; the run is repeated and the
 median reported.  A second, instrumented pass splits the time into neighbour
@@ -360,9 +361,10 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout.write("\n")
         return 0
     if args.rebuild_fixture:
-        from .deposition import deposit
+        from .deposition import DepositionProtocol, deposit
 
-        write_bank([deposit(75.0, seed=1)], fixture_path())
+        first_landing = DepositionProtocol(rain_dt_safety=None, relax_dt_safety=None)
+        write_bank([deposit(75.0, seed=1, protocol=first_landing)], fixture_path())
     pile = read_pile(fixture_path())
     params = Params(dt=args.dt) if args.skin is None else Params(dt=args.dt, skin=args.skin)
 

@@ -41,15 +41,18 @@ class DepositionProtocol:
     (a release, a grain coming within reach) in slices of at most
     ``insert_interval``, so that the heap top it is judged against stays fresh.
     ``relax_dt_safety``: the time step of the relaxation after the rain, as a fraction of the
-    stability bound (None: the rain's, ``Params.dt_safety``). The rain's impacts set the packing
-    (its step stays 0.08); the relaxation is a slow drain over the sides and a settling, like a
-    discharge. The same rains relaxed at 0.04 ... 0.32 (results/verification/dt_relaxation.csv,
+    stability bound (None: ``Params.dt_safety``). The relaxation is a slow drain over the sides and
+    a settling, like a discharge. The same rains relaxed at 0.04 ... 0.32 (results/verification/dt_relaxation.csv,
     and a second sample with seed 1): at L = 25 and 50 (32 piles) N, <h>/L and sigma_h/L of the
     bank agree with the 0.04 reference at every step; the few piles of L = 75 flag one height
     observable at every step, 0.08 included (a fluctuation of the reference), and N too at 0.32.
     Hence 0.24, as for the discharges: 1.6x cheaper piles.
-    ``rain_dt_safety``: the rain's own step, likewise (None: ``Params.dt_safety``, 0.08): its
-    study rains independent piles at each step (results/verification/dt_rain.csv).
+    ``rain_dt_safety``: the rain's own step, likewise (None: ``Params.dt_safety``). Its study rains
+    independent piles at 0.04 ... 0.32, each relaxed at 0.24 (results/verification/dt_rain.csv; 32,
+    32 and 6 piles at L = 25, 50, 75): N, <h>/L and sigma_h/L agree with the 0.04 reference at 0.08
+    and 0.12; at 0.16 N at L = 75 is flagged (z = -2.8; the reference's 582 against 547-560 at every
+    coarser step), at 0.24 three observables. Hence 0.12, the largest step with every observable
+    clean at it and below: 12-17 % cheaper piles than at 0.08.
     """
 
     grains_per_layer: int | None = None
@@ -63,7 +66,7 @@ class DepositionProtocol:
     insert_interval: float = 0.25
     simulate_free_fall: bool = False
     relax_dt_safety: float | None = 0.24
-    rain_dt_safety: float | None = None
+    rain_dt_safety: float | None = 0.12
     equilibrium: EquilibriumCriteria = field(default_factory=EquilibriumCriteria)
 
     def __post_init__(self) -> None:

@@ -60,7 +60,9 @@ BENCH_FIXTURE = "bench_pile_L75.parquet"
 
 
 def fixture_path() -> str:
-    """The standard benchmark scene's pile (package data): an L = 75 bank pile made by ``deposit(75, seed=1)``."""
+    """The standard benchmark scene's pile (package data): an L = 75 bank pile, ``deposit(75, seed=1)``
+    with every stage at ``Params.dt_safety`` (the first landing's steps; kept so that benchmarks
+    compare across commits on the same 588 grains)."""
     return str(resources.files("pilesim") / "data" / BENCH_FIXTURE)
 
 

@@ -48,7 +48,7 @@ def _run(dt_safety: float, length: float, piles: int, widths, seed: int, protoco
     params = Params(dt_safety=dt_safety)
     # every stage at this step: the relaxation and the discharges follow the Params, not their own defaults
     protocol = dataclasses.replace(protocol, dt_safety=None)
-    rain = DepositionProtocol(relax_dt_safety=None)
+    rain = DepositionProtocol(relax_dt_safety=None, rain_dt_safety=None)
     t0 = time.process_time()
     try:
         bank = [deposit(float(length), seed, params, rain, pile_id=k) for k in range(piles)]
