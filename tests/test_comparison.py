@@ -159,6 +159,16 @@ def test_a_centre_away_from_the_sampled_maximum_is_flagged():
     assert "no peak" in fits.peak_flag(w, sigma, fits.PeakFit("gaussian", *[np.nan] * 5, False), np.nan, np.nan)
 
 
+def test_on_a_fine_grid_a_noisy_maximum_may_sit_within_the_centres_interval():
+    # the paper's 0.2 grid at L = 50, 32 piles: the sampled maximum at 3.8, the fit at 3.48 [3.33, 3.61]
+    w = np.round(np.arange(2.0, 5.01, 0.2), 6)
+    sigma = 0.01 + 0.03 * np.exp(-0.5 * ((w - 3.5) / 0.6) ** 2)
+    sigma[np.isclose(w, 3.8)] += 0.005
+    fit = fits.PeakFit("gaussian", 0.03, 3.48, 0.6, 0.01, 1.0, True, 2.4, 5.0)
+    assert fits.peak_flag(w, sigma, fit, 3.33, 3.61) == ""
+    assert "sampled maximum at w = 3.8" in fits.peak_flag(w, sigma, fit, 3.45, 3.51)  # a narrow interval does not reach
+
+
 def test_a_flagged_fit_is_not_a_critical_width():
     rng = np.random.default_rng(5)
     w = np.arange(1.0, 7.01, 0.5)

@@ -159,8 +159,8 @@ def critical_width(
 def peak_flag(w, sigma, fit: PeakFit, lo: float, hi: float) -> str:
     """Why a peak fit is not a w_c, or "" when it is one.
 
-    A fitted centre more than one grid step from the sampled maximum of sigma(w) sits where sigma
-    has no peak (e.g. on the flat clogging side, when the window reaches past a noisy maximum);
+    A fitted centre more than one grid step (plus half its own bootstrap interval, the wander of a
+    noisy maximum) from the sampled maximum of sigma(w) sits where sigma has no peak (e.g. on the flat clogging side, when the window reaches past a noisy maximum);
     a bootstrap interval wider than the fitted window means the data do not locate the peak.
     """
     if not fit.ok:
@@ -176,8 +176,14 @@ def peak_flag(w, sigma, fit: PeakFit, lo: float, hi: float) -> str:
     inside = np.unique(w[(w >= fit.w_lo - 1e-9) & (w <= fit.w_hi + 1e-9)])
     step = float(np.max(np.diff(inside))) if inside.size > 1 else 1.0
     top = float(w[int(np.argmax(sigma))])
-    if abs(fit.centre - top) > step + 1e-9:
-        return f"centre {fit.centre:.2f} is more than one step ({step:g}) from the sampled maximum at w = {top:g}"
+    # the sampled maximum is itself a noisy estimate of the peak: on a fine grid it wanders by more
+    # than a step, by about the half-width of the centre's own interval
+    allowed = step + 0.5 * (hi - lo)
+    if abs(fit.centre - top) > allowed + 1e-9:
+        return (
+            f"centre {fit.centre:.2f} is more than one step ({step:g}) and half its interval from the "
+            f"sampled maximum at w = {top:g}"
+        )
     if hi - lo > fit.w_hi - fit.w_lo + 1e-9:
         return f"interval [{lo:.2f}, {hi:.2f}] is wider than the fitted window [{fit.w_lo:g}, {fit.w_hi:g}]"
     return ""
