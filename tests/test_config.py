@@ -282,3 +282,18 @@ def test_figs_1_and_2_show_the_papers_size_when_it_is_run_else_the_largest():
     assert figure_length(None, [25, 50, 75, 100, 125]) == 75.0
     assert figure_length(None, ["25", "50"]) == 50.0
     assert figure_length(100, [25, 75, 100]) == 100.0
+
+
+@pytest.mark.parametrize("name", ["config.yaml", "test.yaml", "midsize.yaml", "paper.yaml", "refined.yaml"])
+def test_every_shipped_configuration_is_valid(name):
+    # as Snakemake reads them: the file updates the default configuration key by key
+    from pathlib import Path
+
+    import yaml
+    from snakemake.utils import update_config, validate
+
+    folder = Path(__file__).resolve().parents[1] / "config"
+    config = yaml.safe_load((folder / "config.yaml").read_text())
+    update_config(config, yaml.safe_load((folder / name).read_text()))
+    validate(config, str(folder / "schema.yaml"))
+    check_config(config)
