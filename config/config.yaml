@@ -3,7 +3,7 @@
 # default from the package (docs/model.md lists them, config/schema.yaml
 # describes each key) and results/config_used.yaml records the resolved whole.
 # The paper's five sizes in about a quarter of an hour on 2 cores. A pile with its 13 discharges
-# costs 2, 5, 13, 31 and 63 CPU-s at L = 25 ... 125 (README, "Where the time goes"): 32 piles
+# costs 1, 4, 11, 29 and 58 CPU-s at L = 25 ... 125 (README, "The bank and the discharges"): 32 piles
 # where they are cheap, fewer where they are not.
 lengths: [25, 50, 75, 100, 125]
 widths: {min: 1.0, max: 7.0, step: 0.5}

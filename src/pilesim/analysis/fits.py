@@ -160,8 +160,9 @@ def peak_flag(w, sigma, fit: PeakFit, lo: float, hi: float) -> str:
     """Why a peak fit is not a w_c, or "" when it is one.
 
     A fitted centre more than one grid step (plus half its own bootstrap interval, the wander of a
-    noisy maximum) from the sampled maximum of sigma(w) sits where sigma has no peak (e.g. on the flat clogging side, when the window reaches past a noisy maximum);
-    a bootstrap interval wider than the fitted window means the data do not locate the peak.
+    noisy maximum) from the sampled maximum of sigma(w) sits where sigma has no peak (e.g. on the
+    flat clogging side, when the window reaches past a noisy maximum); a bootstrap interval wider
+    than the fitted window means the data do not locate the peak.
     """
     if not fit.ok:
         return "no peak inside the fitted range"
