@@ -59,6 +59,7 @@ localrules:
     report_config,
     verification_figures,
     verification_refinement,
+    verification_dt_defaults,
     verification,
     beyond_analysis,
     beyond,

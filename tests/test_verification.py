@@ -164,3 +164,19 @@ def test_a_refined_grid_finds_the_fine_grids_peak_with_fewer_discharges():
     # the refined widths are a subset of the fine grid: the same discharges, the same peak
     assert fine["w_c_lo"] <= refined["w_c"] <= fine["w_c_hi"]
     assert "| 15 | refined |" in refinement_markdown(t.reset_index())
+
+
+def test_the_defaults_are_compared_with_every_stage_at_the_finest_step():
+    from pilesim.verification.dt_observables import defaults_dt_observables, verdict
+
+    t = defaults_dt_observables({10.0: 4}, [1.0, 2.0, 3.0], seed=2, replicates=50)
+    ref, dflt = t[t["setting"] == "reference"], t[t["setting"] == "defaults"]
+    assert ref["indistinguishable"].all() and set(ref["rain_dt_safety"]) == {0.04}
+    # each stage at its own default step: the rain 0.12, the relaxation and the discharges 0.24
+    assert set(dflt["rain_dt_safety"]) == {0.12} and set(dflt["relax_dt_safety"]) == {0.24}
+    assert set(dflt["discharge_dt_safety"]) == {0.24}
+    assert set(dflt["observable"]) == set(ref["observable"])
+    v = verdict(t, by="setting")
+    assert list(v["setting"]) == ["reference", "defaults"] and v["differ"].iloc[0] == 0
+    # the finest step costs more per discharge than the defaults
+    assert v["cpu_s_per_discharge"].iloc[0] > v["cpu_s_per_discharge"].iloc[1]

@@ -580,6 +580,44 @@ def verification_dt_observables_length(
     _verification_table(f"dt_observables L={length:g}", table, out)
 
 
+def verification_dt_defaults_length(
+    length: float,
+    piles: int,
+    widths: Sequence[float],
+    reference_safety: float,
+    seed: int,
+    replicates: int,
+    physics: dict,
+    deposition: dict,
+    protocol: dict,
+    out: str,
+) -> None:
+    """The chosen defaults (every stage at its own step) against every stage at the reference step, at one L."""
+    from .verification.dt_observables import defaults_dt_observables
+
+    table = defaults_dt_observables(
+        {float(length): int(piles)},
+        widths,
+        float(reference_safety),
+        int(seed),
+        int(replicates),
+        make_params(physics),
+        make_deposition(deposition),
+        make_discharge(protocol),
+    )
+    _verification_table(f"dt_defaults L={length:g}", table, out)
+
+
+def verification_dt_defaults(tables: Sequence[str], out: str, verdict_out: str) -> None:
+    """The defaults study of every L: the whole table and its verdict (reference, defaults)."""
+    from .verification.dt_observables import verdict
+
+    table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
+    table["unstable"] = table["unstable"].fillna("").astype(str)
+    write_csv(table, out)
+    _verification_table(Path(verdict_out).stem, verdict(table, by="setting"), verdict_out)
+
+
 def verification_dt_observables(
     tables: Sequence[str], out: str, verdict_out: str, figure_outputs: Sequence[str], cpu: str = "cpu_s_per_discharge"
 ) -> None:

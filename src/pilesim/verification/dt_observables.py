@@ -122,92 +122,154 @@ def dt_observables(
     for s in dt_safeties:
         for length, piles in piles_per_length.items():
             d, ns, cpu_dep, cpu_dis, error = _run(s, length, piles, widths, seed, protocol)
-            per_discharge = cpu_dis / max(len(d), 1)
             obs = _observables(d, ns, replicates, seed, model, window) if ns else []
             if s == dt_safeties[0]:
-                reference[float(length)] = {(o["observable"], o["w"] if np.isfinite(o["w"]) else None): o for o in obs}
-            ref = reference.get(float(length), {})
-            for o in obs:
-                r = ref.get((o["observable"], o["w"] if np.isfinite(o["w"]) else None))
-                z = p = np.nan
-                if r is not None and o["sample"] is not None:
-                    p = float(ks_2samp(o["sample"], r["sample"]).pvalue) if s != dt_safeties[0] else 1.0
-                    same = p > 0.05
-                elif r is not None:
-                    err = (
-                        math.hypot(o["error"], r["error"])
-                        if np.isfinite(o["error"]) and np.isfinite(r["error"])
-                        else np.nan
-                    )
-                    if s == dt_safeties[0]:
-                        z = 0.0
-                    elif not np.isfinite(o["value"]) and not np.isfinite(r["value"]):
-                        z = 0.0  # neither has it (no peak fitted at this size): no difference to detect
-                    elif err > 0:
-                        z = (o["value"] - r["value"]) / err
-                    elif o["value"] == r["value"]:
-                        z = 0.0  # both exact (e.g. every pile drained: h = 0 at this w)
-                    same = bool(np.isfinite(z) and abs(z) < Z95)
-                else:
-                    same = False
-                rows.append(
-                    {
-                        "dt_safety": s,
-                        "dt": Params(dt_safety=s).time_step(),
-                        "L": float(length),
-                        "observable": o["observable"],
-                        "w": o["w"],
-                        "value": o["value"],
-                        "error": o["error"],
-                        "reference": r["value"] if r else np.nan,
-                        "reference_error": r["error"] if r else np.nan,
-                        "z": z,
-                        "ks_p": p,
-                        "indistinguishable": bool(same),
-                        "piles": len(ns),
-                        "cpu_s_per_discharge": per_discharge,
-                        "cpu_s_deposit_per_pile": cpu_dep / max(len(ns), 1),
-                        "unstable": error,
-                    }
-                )
+                reference[float(length)] = _keyed(obs)
+            base = {"dt_safety": s, "dt": Params(dt_safety=s).time_step(), "L": float(length), "unstable": error}
+            rows += _compared(obs, reference.get(float(length), {}), s == dt_safeties[0], base, ns, d, cpu_dep, cpu_dis)
             if error:
-                rows.append(
-                    {
-                        "dt_safety": s,
-                        "dt": Params(dt_safety=s).time_step(),
-                        "L": float(length),
-                        "observable": "stable",
-                        "w": np.nan,
-                        "value": 0.0,
-                        "error": np.nan,
-                        "reference": 1.0,
-                        "reference_error": np.nan,
-                        "z": np.nan,
-                        "ks_p": np.nan,
-                        "indistinguishable": False,
-                        "piles": len(ns),
-                        "cpu_s_per_discharge": per_discharge,
-                        "cpu_s_deposit_per_pile": np.nan,
-                        "unstable": error,
-                    }
-                )
+                rows.append(_unstable_row(base, ns, cpu_dis / max(len(d), 1)))
     return pd.DataFrame(rows)
 
 
-def verdict(table: pd.DataFrame, cpu: str = "cpu_s_per_discharge") -> pd.DataFrame:
-    """Per dt_safety: observables compared, how many differ at 95 %, how many would by chance
-    (5 % of them, and the 95 % upper bound of that count), whether any run was unstable, CPU per discharge."""
+def defaults_dt_observables(
+    piles_per_length: dict[float, int],
+    widths,
+    reference_safety: float = 0.04,
+    seed: int = 1,
+    replicates: int = 200,
+    params: Params | None = None,
+    deposition: DepositionProtocol | None = None,
+    protocol: DischargeProtocol | None = None,
+    model: str = fits.PEAK_MODEL,
+    window: float | None = fits.PEAK_WINDOW,
+) -> pd.DataFrame:
+    """The chosen defaults, every stage at its own step, against every stage at ``reference_safety``
+    (the all-stage study's reference, the same piles): the observables of :func:`dt_observables`,
+    with ``setting`` naming the run ("reference" or "defaults") and the steps of its stages."""
+    params = params or Params()
+    deposition = deposition or DepositionProtocol()
+    protocol = protocol or DischargeProtocol()
+    steps = {
+        "rain": deposition.rain_dt_safety or params.dt_safety,
+        "relaxation": deposition.relax_dt_safety or params.dt_safety,
+        "discharge": protocol.dt_safety or params.dt_safety,
+    }
+    rows = []
+    for length, piles in piles_per_length.items():
+        length = float(length)
+        ref = _run(reference_safety, length, piles, widths, seed, protocol)
+        t0 = time.process_time()
+        error = ""
+        try:
+            bank = [deposit(length, seed, params, deposition, pile_id=k) for k in range(piles)]
+        except StabilityError as exc:
+            bank, error = [], str(exc)[:200]
+        cpu_dep = time.process_time() - t0
+        d, cpu_dis, dis_error = _discharge_bank(bank, widths, None, protocol) if bank else (pd.DataFrame(), 0.0, "")
+        runs = {
+            "reference": (ref, {k: reference_safety for k in steps}),
+            "defaults": ((d, [p.n for p in bank], cpu_dep, cpu_dis, error or dis_error), steps),
+        }
+        reference: dict = {}
+        for setting, ((dd, ns, dep_s, dis_s, err), stage_steps) in runs.items():
+            obs = _observables(dd, ns, replicates, seed, model, window) if ns else []
+            if setting == "reference":
+                reference = _keyed(obs)
+            base = {
+                "setting": setting,
+                "rain_dt_safety": stage_steps["rain"],
+                "relax_dt_safety": stage_steps["relaxation"],
+                "discharge_dt_safety": stage_steps["discharge"],
+                "L": length,
+                "unstable": err,
+            }
+            rows += _compared(obs, reference, setting == "reference", base, ns, dd, dep_s, dis_s)
+            if err:
+                rows.append(_unstable_row(base, ns, dis_s / max(len(dd), 1)))
+    return pd.DataFrame(rows)
+
+
+def _keyed(obs: list[dict]) -> dict:
+    return {(o["observable"], o["w"] if np.isfinite(o["w"]) else None): o for o in obs}
+
+
+def _compared(obs, ref: dict, is_reference: bool, base: dict, ns, d, cpu_dep: float, cpu_dis: float) -> list[dict]:
+    """The rows of one run's observables against the reference's (independent samples): z from the
+    two errors, F(s) by a two-sample KS test."""
+    rows = []
+    for o in obs:
+        r = ref.get((o["observable"], o["w"] if np.isfinite(o["w"]) else None))
+        z = p = np.nan
+        if r is not None and o["sample"] is not None:
+            p = float(ks_2samp(o["sample"], r["sample"]).pvalue) if not is_reference else 1.0
+            same = p > 0.05
+        elif r is not None:
+            err = math.hypot(o["error"], r["error"]) if np.isfinite(o["error"]) and np.isfinite(r["error"]) else np.nan
+            if is_reference:
+                z = 0.0
+            elif not np.isfinite(o["value"]) and not np.isfinite(r["value"]):
+                z = 0.0  # neither has it (no peak fitted at this size): no difference to detect
+            elif err > 0:
+                z = (o["value"] - r["value"]) / err
+            elif o["value"] == r["value"]:
+                z = 0.0  # both exact (e.g. every pile drained: h = 0 at this w)
+            same = bool(np.isfinite(z) and abs(z) < Z95)
+        else:
+            same = False
+        rows.append(
+            {
+                **base,
+                "observable": o["observable"],
+                "w": o["w"],
+                "value": o["value"],
+                "error": o["error"],
+                "reference": r["value"] if r else np.nan,
+                "reference_error": r["error"] if r else np.nan,
+                "z": z,
+                "ks_p": p,
+                "indistinguishable": bool(same),
+                "piles": len(ns),
+                "cpu_s_per_discharge": cpu_dis / max(len(d), 1),
+                "cpu_s_deposit_per_pile": cpu_dep / max(len(ns), 1),
+            }
+        )
+    return rows
+
+
+def _unstable_row(base: dict, ns, per_discharge: float) -> dict:
+    return {
+        **base,
+        "observable": "stable",
+        "w": np.nan,
+        "value": 0.0,
+        "error": np.nan,
+        "reference": 1.0,
+        "reference_error": np.nan,
+        "z": np.nan,
+        "ks_p": np.nan,
+        "indistinguishable": False,
+        "piles": len(ns),
+        "cpu_s_per_discharge": per_discharge,
+        "cpu_s_deposit_per_pile": np.nan,
+    }
+
+
+def verdict(table: pd.DataFrame, cpu: str = "cpu_s_per_discharge", by: str = "dt_safety") -> pd.DataFrame:
+    """Per step (or per ``by``: the defaults study's ``setting``): observables compared, how many
+    differ at 95 %, how many would by chance (5 % of them, and the 95 % upper bound of that count),
+    whether any run was unstable, CPU per discharge."""
     from scipy.stats import binom
 
     out = []
-    for s, g in table.groupby("dt_safety"):
+    for s, g in table.groupby(by, sort=by == "dt_safety"):
         compared = g[g["observable"] != "stable"]
         n = len(compared)
         differ = int((~compared["indistinguishable"]).sum())
         out.append(
             {
-                "dt_safety": s,
-                "dt": float(g["dt"].iloc[0]),
+                by: s,
+                **({"dt": float(g["dt"].iloc[0])} if "dt" in g else {}),
                 "observables": n,
                 "differ": differ,
                 "differ_by_chance_95": int(binom.ppf(0.95, n, 0.05)) if n else 0,
