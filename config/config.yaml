@@ -3,11 +3,12 @@
 # default from the package (docs/model.md lists them, config/schema.yaml
 # describes each key) and results/config_used.yaml records the resolved whole.
 # The paper's five sizes in about a quarter of an hour on 2 cores. A pile with its 13 discharges
-# costs 1, 4, 11, 29 and 58 CPU-s at L = 25 ... 125 (README, "The bank and the discharges"): 32 piles
-# where they are cheap, fewer where they are not.
+# costs 1, 4, 11, 29 and 58 CPU-s at L = 25 ... 125 (README, "The bank and the discharges"): 48 and
+# 32 piles where they are cheap (with 32, w_c(25) had an interval of +-0.215; 48 cost 9 s of wall),
+# fewer where they are not.
 lengths: [25, 50, 75, 100, 125]
 widths: {min: 1.0, max: 7.0, step: 0.5}
-piles: {25: 32, 50: 32, 75: 24, 100: 16, 125: 8}
+piles: {25: 48, 50: 32, 75: 24, 100: 16, 125: 8}
 chunk_size: 8
 seed: 2010
 
