@@ -333,8 +333,12 @@ def test_a_partial_configfile_updates_the_default_configuration(project):
     # Snakemake's documented behaviour: --configfile and --config update config/config.yaml key by key
     (project / "partial.yaml").write_text("lengths: [25]\n")
     jobs = planned_jobs(project, "partial.yaml")
-    assert jobs.get("deposit_chunk") == 4  # the default study's 32 piles at L = 25, 8 to a chunk
-    assert jobs.get("discharge_chunk") == 4 * 13  # and its 13 widths
+    from pilesim.config import width_grid
+
+    default = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    chunks = default["piles"][25] // default["chunk_size"]  # the default study's piles at L = 25
+    assert jobs.get("deposit_chunk") == chunks
+    assert jobs.get("discharge_chunk") == chunks * len(width_grid(default["widths"]))  # at its widths
     # items of a --config list arrive as text ('15'): read as numbers
     proc = snakemake(project, "-n", "--configfile", "config/test.yaml", "--config", "seed=3", "lengths=[15]")
     assert "deposit_chunk" in proc.stdout and "L15" in proc.stdout and "L10/" not in proc.stdout
