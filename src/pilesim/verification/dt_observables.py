@@ -44,18 +44,22 @@ def _discharge_bank(bank, widths, params: Params | None, protocol: DischargeProt
 
 
 def _run(dt_safety: float, length: float, piles: int, widths, seed: int, protocol: DischargeProtocol):
-    """(discharge rows, N per pile, CPU s of the deposits, CPU s of the discharges, error or '')."""
+    """Every stage at ``dt_safety``: the relaxation and the discharges follow the Params, not their own defaults."""
     params = Params(dt_safety=dt_safety)
-    # every stage at this step: the relaxation and the discharges follow the Params, not their own defaults
-    protocol = dataclasses.replace(protocol, dt_safety=None)
     rain = DepositionProtocol(relax_dt_safety=None, rain_dt_safety=None)
+    return _bank_run(length, piles, widths, seed, params, rain, dataclasses.replace(protocol, dt_safety=None), params)
+
+
+def _bank_run(length, piles, widths, seed, params, deposition, protocol, discharge_params):
+    """A bank of ``piles`` at L and its discharges at every width (``discharge_params`` None: each
+    pile's own): (discharge rows, N per pile, CPU s of the deposits, CPU s of the discharges, error or '')."""
     t0 = time.process_time()
     try:
-        bank = [deposit(float(length), seed, params, rain, pile_id=k) for k in range(piles)]
+        bank = [deposit(float(length), seed, params, deposition, pile_id=k) for k in range(piles)]
     except StabilityError as exc:
         return pd.DataFrame(), [], time.process_time() - t0, 0.0, str(exc)[:200]
     cpu_deposit = time.process_time() - t0
-    rows, cpu_discharge, error = _discharge_bank(bank, widths, params, protocol)
+    rows, cpu_discharge, error = _discharge_bank(bank, widths, discharge_params, protocol)
     return rows, [p.n for p in bank], cpu_deposit, cpu_discharge, error
 
 
@@ -158,18 +162,12 @@ def defaults_dt_observables(
     rows = []
     for length, piles in piles_per_length.items():
         length = float(length)
-        ref = _run(reference_safety, length, piles, widths, seed, protocol)
-        t0 = time.process_time()
-        error = ""
-        try:
-            bank = [deposit(length, seed, params, deposition, pile_id=k) for k in range(piles)]
-        except StabilityError as exc:
-            bank, error = [], str(exc)[:200]
-        cpu_dep = time.process_time() - t0
-        d, cpu_dis, dis_error = _discharge_bank(bank, widths, None, protocol) if bank else (pd.DataFrame(), 0.0, "")
         runs = {
-            "reference": (ref, {k: reference_safety for k in steps}),
-            "defaults": ((d, [p.n for p in bank], cpu_dep, cpu_dis, error or dis_error), steps),
+            "reference": (
+                _run(reference_safety, length, piles, widths, seed, protocol),
+                {k: reference_safety for k in steps},
+            ),
+            "defaults": (_bank_run(length, piles, widths, seed, params, deposition, protocol, None), steps),
         }
         reference: dict = {}
         for setting, ((dd, ns, dep_s, dis_s, err), stage_steps) in runs.items():
