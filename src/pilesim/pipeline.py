@@ -276,10 +276,7 @@ def refine_widths(coarse: Sequence[str], length: float, widths: dict, out: str) 
     from .analysis import refinement
 
     refine = widths["refine"]
-    w, sigma = refinement.coarse_sigma(read_tables(coarse), float(length))
-    top, added = refinement.refined_widths(
-        w, sigma, float(widths["min"]), float(widths["max"]), float(refine["step"]), float(refine["half_width"])
-    )
+    w, sigma, top, added = refinement.refine_grid(read_tables(coarse), float(length), widths)
     log.info("L = %g: coarse sigma_h/L largest at w = %s; %d widths added: %s", length, top, len(added), added)
     write_json(
         {

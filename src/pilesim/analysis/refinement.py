@@ -70,3 +70,16 @@ def refined_widths(
     last = math.floor((min(hi, top + half_width) - lo) / step + 1e-9)
     added = [round(lo + k * step, 6) for k in range(first, last + 1)]
     return top, [x for x in added if not np.any(np.abs(w - x) < 1e-6)]
+
+
+def refine_grid(
+    coarse: pd.DataFrame, length: float, widths: dict
+) -> tuple[np.ndarray, np.ndarray, float | None, list[float]]:
+    """The refinement of a grid ``widths`` ({min, max, step, refine}) at L from its coarse discharges:
+    (coarse w, their sigma_h/L, the coarse maximum, the widths added)."""
+    refine = widths["refine"]
+    w, sigma = coarse_sigma(coarse, length)
+    top, added = refined_widths(
+        w, sigma, float(widths["min"]), float(widths["max"]), float(refine["step"]), float(refine["half_width"])
+    )
+    return w, sigma, top, added

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from ..analysis import fits, statistics
-from ..analysis.refinement import coarse_sigma, refined_widths, width_grid
+from ..analysis.refinement import refine_grid, width_grid
 from ..deposition import deposit
 from ..discharge import DischargeProtocol, discharge
 from ..params import Params
@@ -27,9 +27,7 @@ def grid_widths(grid: dict, discharges: pd.DataFrame, length: float) -> list[flo
     refine = grid.get("refine")
     if not refine:
         return coarse
-    d = discharges[discharges["w"].round(6).isin(coarse)]
-    w, sigma = coarse_sigma(d, length)
-    _, added = refined_widths(w, sigma, grid["min"], grid["max"], refine["step"], refine["half_width"])
+    _, _, _, added = refine_grid(discharges[discharges["w"].round(6).isin(coarse)], length, grid)
     return sorted(coarse + added)
 
 
