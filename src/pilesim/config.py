@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .analysis import fits, statistics
-from .analysis.refinement import width_grid
+from .analysis.refinement import check_refinement, width_grid
 from .deposition import DepositionProtocol
 from .discharge import DischargeProtocol
 from .params import Params
@@ -247,6 +247,16 @@ def _finite_number(key: str, value) -> float:
     return float(value)
 
 
+def _refinement(key: str, coarse_step: float, refine: dict) -> tuple[float, float]:
+    """(step, half_width) of a refinement block the coarse grid allows; ValueError naming ``key``."""
+    fine, half = (_finite_number(f"{key}.{k}", refine[k]) for k in ("step", "half_width"))
+    try:
+        check_refinement(coarse_step, fine, half)
+    except ValueError as exc:
+        raise ValueError(f"config key '{key}': {exc}") from None
+    return fine, half
+
+
 def check_config(config: dict[str, Any]) -> dict[str, Any]:
     """Everything the schema cannot say, before any job runs; raises ValueError
     naming the key and what is admissible.  Returns the resolved configuration."""
@@ -286,13 +296,7 @@ def check_config(config: dict[str, Any]) -> dict[str, Any]:
         raise ValueError("config key 'widths': the step is finer than 1e-4, widths would share a name")
     refine = w.get("refine")
     if refine is not None:
-        from .analysis.refinement import check_refinement
-
-        fine, half = (_finite_number(f"widths.refine.{k}", refine[k]) for k in ("step", "half_width"))
-        try:
-            check_refinement(step, fine, half)
-        except ValueError as exc:
-            raise ValueError(f"config key 'widths.refine': {exc}") from None
+        fine, half = _refinement("widths.refine", step, refine)
         most = count + int(math.floor(2 * half / fine + 1e-9)) + 1
         if most > limits.max_widths:
             raise ValueError(
@@ -340,14 +344,7 @@ def check_config(config: dict[str, Any]) -> dict[str, Any]:
         )
     for name, grid in verify["refine_grids"].items():
         if grid.get("refine"):
-            from .analysis.refinement import check_refinement
-
-            try:
-                check_refinement(
-                    float(grid["step"]), float(grid["refine"]["step"]), float(grid["refine"]["half_width"])
-                )
-            except ValueError as exc:
-                raise ValueError(f"config key 'verification.refine_grids.{name}': {exc}") from None
+            _refinement(f"verification.refine_grids.{name}", float(grid["step"]), grid["refine"])
     if len(verify["pile_count_lengths"]) != len(verify["pile_count_piles"]):
         raise ValueError(
             f"config key 'verification.pile_count_piles': {len(verify['pile_count_piles'])} entries for "
