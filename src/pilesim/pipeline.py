@@ -605,12 +605,19 @@ def verification_dt_defaults_length(
     _verification_table(f"dt_defaults L={length:g}", table, out)
 
 
+def _gathered(tables: Sequence[str], text_column: str) -> pd.DataFrame:
+    """The per-L tables of a study, one after the other; ``text_column``'s empty strings, which CSV
+    reads back as NaN, are empty strings again."""
+    table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
+    table[text_column] = table[text_column].fillna("").astype(str)
+    return table
+
+
 def verification_dt_defaults(tables: Sequence[str], out: str, verdict_out: str) -> None:
     """The defaults study of every L: the whole table and its verdict (reference, defaults)."""
     from .verification.dt_observables import verdict
 
-    table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
-    table["unstable"] = table["unstable"].fillna("").astype(str)
+    table = _gathered(tables, "unstable")
     write_csv(table, out)
     _verification_table(Path(verdict_out).stem, verdict(table, by="setting"), verdict_out)
 
@@ -623,8 +630,7 @@ def verification_dt_observables(
     from .plots import verification as vp
     from .verification.dt_observables import verdict
 
-    table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
-    table["unstable"] = table["unstable"].fillna("")
+    table = _gathered(tables, "unstable")
     write_csv(table, out)
     _verification_table(Path(verdict_out).stem, verdict(table, cpu), verdict_out)
     vp.dt_observables(table, figure_outputs, cpu)
@@ -709,8 +715,7 @@ def verification_refinement_length(
 def verification_refinement(tables: Sequence[str], out_csv: str, out_md: str) -> None:
     from .verification.refinement import refinement_markdown
 
-    table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
-    table["flag"] = table["flag"].fillna("")
+    table = _gathered(tables, "flag")
     write_csv(table, out_csv)
     write_text(refinement_markdown(table), out_md)
 

@@ -115,21 +115,14 @@ def timing_tables(stage):
 
 
 DT_LENGTHS = [format_length(length) for length in VERIFY["dt_lengths"]]
-
-
-def dt_piles(length):
-    """Piles of the time-step study at one of its lengths (dt_lengths and dt_piles pair up)."""
-    return dict(zip(DT_LENGTHS, VERIFY["dt_piles"]))[format_length(float(length))]
-
-
 REFINE_LENGTHS = [format_length(length) for length in VERIFY["refine_lengths"]]
 
 
-def refine_piles(length):
-    """Piles of the refinement study at one of its lengths."""
-    return dict(zip(REFINE_LENGTHS, VERIFY["refine_piles"]))[
-        format_length(float(length))
-    ]
+def study_piles(study, length):
+    """Piles of a verification study ("dt", "refine") at one of its lengths: its
+    <study>_lengths and <study>_piles pair up."""
+    lengths = [format_length(x) for x in VERIFY[f"{study}_lengths"]]
+    return dict(zip(lengths, VERIFY[f"{study}_piles"]))[format_length(float(length))]
 
 
 def shown_length(key):

@@ -134,7 +134,7 @@ rule verification_dt_observables_length:
         "benchmarks/verification/dt_observables_L{L}.tsv"
     params:
         length=lambda wc: float(wc.L),
-        piles=lambda wc: dt_piles(wc.L),
+        piles=lambda wc: study_piles("dt", wc.L),
         widths=[float(w) for w in WIDTHS],
         dt_safeties=VERIFY["dt_safeties"],
         seed=config["seed"],
@@ -173,7 +173,7 @@ rule verification_dt_defaults_length:
         "benchmarks/verification/dt_defaults_L{L}.tsv"
     params:
         length=lambda wc: float(wc.L),
-        piles=lambda wc: dt_piles(wc.L),
+        piles=lambda wc: study_piles("dt", wc.L),
         widths=[float(w) for w in WIDTHS],
         reference=min(VERIFY["dt_safeties"]),
         seed=config["seed"],
@@ -214,7 +214,7 @@ rule verification_dt_stage_length:
         stage="discharge|relaxation|rain",
     params:
         length=lambda wc: float(wc.L),
-        piles=lambda wc: dt_piles(wc.L),
+        piles=lambda wc: study_piles("dt", wc.L),
         widths=[float(w) for w in WIDTHS],
         dt_safeties=VERIFY["dt_stage_safeties"],
         seed=config["seed"],
@@ -303,7 +303,7 @@ rule verification_refinement_length:
         "benchmarks/verification/refinement_L{L}.tsv"
     params:
         length=lambda wc: float(wc.L),
-        piles=lambda wc: refine_piles(wc.L),
+        piles=lambda wc: study_piles("refine", wc.L),
         grids=VERIFY["refine_grids"],
         seed=config["seed"],
         replicates=STATS["bootstrap"],
