@@ -94,7 +94,9 @@ def advance(nsteps, resume, dt, grains, verlet, boundary, law, run):
     for step in range(nsteps):
         n = state[Counter.N]
         if not (resume and step == 0):
-            moved = 0.0
+            # no early exit, and counts for reductions: the loop vectorises
+            broken = 0
+            far = 0
             leaving = 0
             for i in range(n):
                 vx[i] += fx[i] * inv_m[i] * half
@@ -103,18 +105,20 @@ def advance(nsteps, resume, dt, grains, verlet, boundary, law, run):
                 x[i] += vx[i] * dt
                 y[i] += vy[i] * dt
                 # one test catches NaN and overflow: NaN propagates through the sum
-                if not (abs(x[i]) + abs(y[i]) + abs(om[i]) < _HUGE):
-                    state[Counter.BAD] = i
-                    return Status.NONFINITE
+                broken += 0 if abs(x[i]) + abs(y[i]) + abs(om[i]) < _HUGE else 1
                 ddx = x[i] - x_ref[i]
                 ddy = y[i] - y_ref[i]
-                moved = max(moved, ddx * ddx + ddy * ddy)
-                if y[i] < removal_y:
-                    leaving += 1
+                far += 1 if ddx * ddx + ddy * ddy > trigger else 0
+                leaving += 1 if y[i] < removal_y else 0
+            if broken > 0:  # rare: find the first broken grain
+                for i in range(n):
+                    if not (abs(x[i]) + abs(y[i]) + abs(om[i]) < _HUGE):
+                        state[Counter.BAD] = i
+                        return Status.NONFINITE
             if leaving > 0:
                 n = compact(n, grains, verlet, boundary, run)
                 state[Counter.N] = n
-            if moved > trigger:
+            if far > 0:
                 state[Counter.REBUILD] = 1
         if state[Counter.REBUILD] == 1:
             bad = build_verlet_list(n, grains, verlet, gamma_coef)
