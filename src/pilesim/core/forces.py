@@ -63,13 +63,15 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
             r = math.sqrt(r2)
             overlap = rsum - r
             scale = max(di, dj)
+            # rare: only a new maximum is tested against the limit (peak never exceeds it), and
+            # divides; coincident centres (r = 0) overlap by more than half a diameter, so fail here
             if overlap > peak * scale:
-                peak = overlap / scale  # rare: only a new maximum divides
-            if overlap > max_overlap * scale or r == 0.0:
-                info_i[IntInfo.BAD_I] = i
-                info_i[IntInfo.BAD_J] = j
-                info_f[FloatInfo.BAD_OVERLAP] = overlap
-                return Status.OVERLAP
+                if overlap > max_overlap * scale:
+                    info_i[IntInfo.BAD_I] = i
+                    info_i[IntInfo.BAD_J] = j
+                    info_f[FloatInfo.BAD_OVERLAP] = overlap
+                    return Status.OVERLAP
+                peak = overlap / scale
             inv_r = 1.0 / r
             nx = dx * inv_r
             ny = dy * inv_r
@@ -127,12 +129,12 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                     r = math.sqrt(r2)
                     overlap = reach - r
                     if overlap > peak * di:
+                        if overlap > max_overlap * di:
+                            info_i[IntInfo.BAD_I] = i
+                            info_i[IntInfo.BAD_J] = -1
+                            info_f[FloatInfo.BAD_OVERLAP] = overlap
+                            return Status.OVERLAP
                         peak = overlap / di
-                    if overlap > max_overlap * di:
-                        info_i[IntInfo.BAD_I] = i
-                        info_i[IntInfo.BAD_J] = -1
-                        info_f[FloatInfo.BAD_OVERLAP] = overlap
-                        return Status.OVERLAP
                     inv_r = 1.0 / r
                     nx = dx * inv_r
                     ny = yi * inv_r
