@@ -54,6 +54,32 @@ def test_initial_overlap_beyond_the_limit_is_a_stability_error():
         Simulation([[0.0, 0.0], [0.5, 0.0]], [1.0, 1.0], params=Params(gravity=0.0), name="squeezed pair")
 
 
+def test_coincident_centres_and_deep_overlaps_are_refused_even_after_a_smaller_peak():
+    # the overlap limit is tested only when an overlap is a new maximum: a pile that already saw
+    # large overlaps still refuses one beyond the limit, and coincident centres (no normal) too
+    for second in ([0.0, 0.0], [0.6, 0.0]):
+        with pytest.raises(StabilityError, match="overlaps"):
+            Simulation([[0.0, 0.0], second], [1.0, 1.0], params=Params(gravity=0.0), name="coincident")
+    sim = Simulation([[0.0, 0.0], [0.8, 0.0]], [1.0, 1.0], params=Params(gravity=0.0), name="squeeze")
+    assert sim.peak_overlap == pytest.approx(0.2)
+    with pytest.raises(StabilityError, match="'squeeze'.*overlaps"):
+        sim.set_velocities([[10.0, 0.0], [-10.0, 0.0]])
+        sim.run(1.0)
+
+
+def test_the_error_names_the_first_grain_that_broke():
+    # two grains become non-finite in the same step: the one with the lower index is named
+    sim = Simulation(
+        [[0.0, 0.0], [5.0, 0.0], [10.0, 0.0]],
+        [1.0, 1.0, 1.0],
+        spins=[0.0, 1e300, 1e300],
+        params=Params(gravity=0.0),
+        name="two at once",
+    )
+    with pytest.raises(StabilityError, match="grain 1 became non-finite"):
+        sim.run(1.0)
+
+
 def test_blow_up_stops_with_an_error_naming_scene_and_parameters():
     # a huge spin (speeds are refused on input, below) makes the state non-finite: the run stops
     sim = Simulation([[0.0, 0.0]], [1.0], spins=[1e300], params=Params(gravity=0.0), name="runaway")
