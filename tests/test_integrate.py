@@ -80,6 +80,25 @@ def test_the_error_names_the_first_grain_that_broke():
         sim.run(1.0)
 
 
+def test_figures_of_merit_are_the_kinetic_energy_largest_force_and_mass_of_the_state():
+    from pilesim.equilibrium import equilibrium_figures
+
+    # two free grains in flight, no contact: the net force on each is its weight
+    d = np.array([1.0, 0.96])
+    v = np.array([[0.3, -0.4], [1.0, 2.0]])
+    om = np.array([2.0, -5.0])
+    sim = Simulation([[0.0, 5.0], [3.0, 5.0]], d, velocities=v, spins=om, name="pair in flight")
+    m = Params().mass(d)
+    kinetic = 0.5 * np.sum(m * np.sum(v * v, axis=1)) + 0.5 * np.sum(m * d * d / 8.0 * om * om)
+    max_force, energy, mass = sim.state_figures()
+    assert energy == pytest.approx(kinetic, rel=1e-14) and sim.kinetic_energy() == energy
+    assert max_force == pytest.approx(m.max() * Params().gravity, rel=1e-14)
+    assert mass == pytest.approx(m.sum(), rel=1e-14)
+    figures = equilibrium_figures(sim)
+    assert figures["kinetic_per_grain"] == pytest.approx(kinetic / 2, rel=1e-14)
+    assert figures["weight_mismatch"] == pytest.approx(1.0)  # nothing rests on the floor: none of it is carried
+
+
 def test_blow_up_stops_with_an_error_naming_scene_and_parameters():
     # a huge spin (speeds are refused on input, below) makes the state non-finite: the run stops
     sim = Simulation([[0.0, 0.0]], [1.0], spins=[1e300], params=Params(gravity=0.0), name="runaway")

@@ -72,13 +72,13 @@ def equilibrium_figures(sim) -> dict[str, float]:
     n = sim.n
     if n == 0:
         return {"max_force": 0.0, "kinetic_per_grain": 0.0, "weight_mismatch": 0.0, "sliding": 0}
-    f = sim.forces
-    weight = float(np.sum(sim.masses)) * sim.params.gravity
+    max_force, kinetic, mass = sim.state_figures()
+    weight = mass * sim.params.gravity
     carried = -sim.floor_force()[1]
     mismatch = abs(carried - weight) / weight if weight > 0 else 0.0
     return {
-        "max_force": float(np.sqrt(np.max(np.sum(f * f, axis=1)))),
-        "kinetic_per_grain": sim.kinetic_energy() / n,
+        "max_force": max_force,
+        "kinetic_per_grain": kinetic / n,
         "weight_mismatch": float(mismatch),
         "sliding": int(sim.sliding_count),
     }

@@ -8,6 +8,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .core.figures import state_figures
 from .core.floor import FLOOR_WINDOW, place_floor_springs
 from .core.forces import compute_forces
 from .core.integrate import advance
@@ -487,11 +488,11 @@ class Simulation:
         return int(self._run.info_i[IntInfo.SLIDING])
 
     def kinetic_energy(self) -> float:
-        n = self.n
-        g = self._grains
-        m, d = g.m[:n], g.d[:n]
-        inertia = m * d * d / 8.0
-        return float(0.5 * np.sum(m * (g.vx[:n] ** 2 + g.vy[:n] ** 2)) + 0.5 * np.sum(inertia * g.om[:n] ** 2))
+        return self.state_figures()[1]
+
+    def state_figures(self) -> tuple[float, float, float]:
+        """(largest net force on a grain, kinetic energy, total mass), in one compiled pass."""
+        return state_figures(self.n, self._grains)
 
     def floor_force(self) -> tuple[float, float]:
         """(Fx, Fy) exerted by the grains on the floor at the last force evaluation."""

@@ -10,6 +10,7 @@ One concept per module:
 * :mod:`neighbours` -- cell list and Verlet list with tangential-history transfer
 * :mod:`forces`     -- all contact forces of one step
 * :mod:`integrate`  -- velocity Verlet time loop, removal and compaction
+* :mod:`figures`    -- the figures of merit of a state (largest force, kinetic energy, mass)
 
 Numba's ``cache=True`` keys a cached function on its own file only, so an edit
 to an inlined helper in another module would leave a stale kernel.  The cache
