@@ -82,6 +82,18 @@ def test_restored_pile_stays_at_rest_because_the_springs_travel_with_it(piles, t
     assert np.max(np.abs(sim.positions[: pile.n] - before[: sim.n]) if sim.n == pile.n else 1.0) > 1e-4
 
 
+def test_a_pile_converted_once_is_restored_the_same_and_a_replaced_copy_converts_afresh(piles):
+    import dataclasses
+
+    pile = piles[1]
+    first, again = restore(pile), restore(pile)  # the second restore reuses the arrays of the first
+    assert np.array_equal(first.positions, again.positions)
+    assert all(np.array_equal(a, b) for a, b in zip(first.contacts().values(), again.contacts().values()))
+    # a copy with other springs does not inherit the cached arrays of the original
+    stripped = dataclasses.replace(pile, contacts=pile.contacts.iloc[0:0])
+    assert len(stripped.arrays()["pair_i"]) == 0 and len(pile.arrays()["pair_i"]) == len(pile.pair_contacts())
+
+
 def test_outputs_respect_the_umask(tmp_path, piles):
     # a group reading results on a shared file system needs more than the 0600 of a temporary file
     import os

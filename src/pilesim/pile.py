@@ -24,6 +24,8 @@ class Pile:
     meta: dict[str, Any] = field(default_factory=dict)
     #: what preparing it cost (wall time): not written into the bank, whose bytes stay the same on every run
     timing: dict[str, float] = field(default_factory=dict, compare=False)
+    #: the arrays restore() needs, made once: a discharge restores its pile once per width
+    _arrays: dict[str, np.ndarray] = field(default_factory=dict, init=False, compare=False, repr=False)
 
     @property
     def n(self) -> int:
@@ -57,6 +59,26 @@ class Pile:
         )
         return cls(grains=grains, contacts=contacts, meta=dict(meta))
 
+    def arrays(self) -> dict[str, np.ndarray]:
+        """Positions, diameters and the springs by kind as plain arrays (a pile is a record: its
+        tables are never modified, so they are converted once)."""
+        if not self._arrays:
+            g, c = self.grains, self.contacts
+            pair = (c["kind"] == "pair").to_numpy()
+            floor = (c["kind"] == "floor").to_numpy()
+            i, j, spring = c["i"].to_numpy(np.int64), c["j"].to_numpy(np.int64), c["spring"].to_numpy(np.float64)
+            self._arrays.update(
+                positions=np.column_stack((g["x"].to_numpy(np.float64), g["y"].to_numpy(np.float64))),
+                diameters=g["d"].to_numpy(np.float64),
+                pair_i=i[pair],
+                pair_j=j[pair],
+                pair_spring=spring[pair],
+                floor_i=i[floor],
+                floor_site=j[floor],
+                floor_spring=spring[floor],
+            )
+        return self._arrays
+
     def pair_contacts(self) -> pd.DataFrame:
         return self.contacts[self.contacts["kind"] == "pair"]
 
@@ -74,19 +96,19 @@ def restore(pile: Pile, params=None, floor=None, *, name: str | None = None):
         params = pile.params
     if floor is None:
         floor = Floor(pile.length)
-    g = pile.grains
+    a = pile.arrays()
     sim = Simulation(
-        np.column_stack((g["x"].to_numpy(), g["y"].to_numpy())),
-        g["d"].to_numpy(),
+        a["positions"],
+        a["diameters"],
         params=params,
         floor=floor,
         name=name or f"pile L={pile.length:g} id={pile.pile_id}",
     )
     if not params.friction:
         return sim  # without friction the springs are meaningless: none are loaded
-    pc, fc = pile.pair_contacts(), pile.floor_contacts()
-    present = floor.present()
-    keep = present[fc["j"].to_numpy(np.int64)] == 1 if len(fc) else np.zeros(0, dtype=bool)
-    fc = fc[keep]  # springs on floor grains removed by the hole are gone with them
-    sim.set_springs(pc["i"], pc["j"], pc["spring"], fc["i"], fc["j"], fc["spring"])
+    # springs on floor grains removed by the hole are gone with them
+    keep = floor.present()[a["floor_site"]] == 1
+    sim.set_springs(
+        a["pair_i"], a["pair_j"], a["pair_spring"], a["floor_i"][keep], a["floor_site"][keep], a["floor_spring"][keep]
+    )
     return sim
