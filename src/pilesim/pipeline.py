@@ -270,26 +270,28 @@ def concat_tables(inputs: Sequence[str], out: str) -> None:
     write_table(read_tables(inputs), out)
 
 
-def refine_widths(coarse: Sequence[str], length: float, widths: dict, out: str) -> None:
-    """The widths added at L inside its peak window, from sigma_h(w) of the coarse discharges
-    (``widths``: the configuration's, with its ``refine``); a JSON record of the choice."""
+def refine_widths(coarse: dict[str, Sequence[str]], widths: dict, outs: Sequence[str]) -> None:
+    """For every L (``coarse``: its coarse discharge tables, by L, in the order of ``outs``), the
+    widths added inside its peak window, from sigma_h(w) on the coarse grid (``widths``: the
+    configuration's, with its ``refine``); one JSON record of the choice per L."""
     from .analysis import refinement
 
     refine = widths["refine"]
-    w, sigma, top, added = refinement.refine_grid(read_tables(coarse), float(length), widths)
-    log.info("L = %g: coarse sigma_h/L largest at w = %s; %d widths added: %s", length, top, len(added), added)
-    write_json(
-        {
-            "L": float(length),
-            "coarse_widths": [float(x) for x in w],
-            "coarse_sigma_h_over_L": [float(x) for x in sigma],
-            "peak_w": top,
-            "step": float(refine["step"]),
-            "half_width": float(refine["half_width"]),
-            "added": added,
-        },
-        out,
-    )
+    for (length, tables), out in zip(coarse.items(), outs, strict=True):
+        w, sigma, top, added = refinement.refine_grid(read_tables(tables), float(length), widths)
+        log.info("L = %s: coarse sigma_h/L largest at w = %s; %d widths added: %s", length, top, len(added), added)
+        write_json(
+            {
+                "L": float(length),
+                "coarse_widths": [float(x) for x in w],
+                "coarse_sigma_h_over_L": [float(x) for x in sigma],
+                "peak_w": top,
+                "step": float(refine["step"]),
+                "half_width": float(refine["half_width"]),
+                "added": added,
+            },
+            out,
+        )
 
 
 def cdf(discharges: Sequence[str], out: str) -> None:

@@ -69,13 +69,17 @@ def bank_chunks(wildcards):
 
 
 def coarse_chunks(wildcards):
-    """The discharges of every pile on the coarse grid at one L."""
-    return expand(
-        "results/L{L}/discharge/w{w}/chunk{k}.parquet",
-        L=wildcards.L,
-        w=WIDTHS,
-        k=chunk_ids(wildcards.L),
-    )
+    """The discharges of every pile on the coarse grid, by L: the refinement's checkpoint reads
+    them all at once (one checkpoint for every L: see discharge.smk)."""
+    return {
+        f"L{length}": expand(
+            "results/L{L}/discharge/w{w}/chunk{k}.parquet",
+            L=length,
+            w=WIDTHS,
+            k=chunk_ids(length),
+        )
+        for length in LENGTHS
+    }
 
 
 def widths_at(length):
@@ -84,7 +88,7 @@ def widths_at(length):
     """
     if REFINE is None:
         return WIDTHS
-    choice = checkpoints.discharge_refine_widths.get(L=length).output[0]
+    choice = checkpoints.discharge_refine_widths.get().output[LENGTHS.index(length)]
     added = [format_width(w) for w in read_json(choice)["added"]]
     return sorted(WIDTHS + added, key=float)
 

@@ -23,17 +23,20 @@ rule discharge_chunk:
 
 # Widths where they matter (widths.refine): once every pile is discharged on the coarse grid,
 # sigma_h(w) there says where the peak is, and the finer widths around it join the grid of that L.
+# One checkpoint for every L, not one per L: a checkpoint that finishes while grouped discharge
+# jobs run (profiles/slurm groups them) makes Snakemake 9 regroup the running groups, and it then
+# fails with a KeyError when they finish. After every coarse discharge, no grouped job is running.
 checkpoint discharge_refine_widths:
     input:
-        coarse_chunks,
+        unpack(coarse_chunks),
     output:
-        "results/L{L}/refined_widths.json",
+        expand("results/L{L}/refined_widths.json", L=LENGTHS),
     log:
-        "logs/discharge/L{L}_refine_widths.log",
+        "logs/discharge/refine_widths.log",
     benchmark:
-        "benchmarks/discharge/L{L}_refine_widths.tsv"
+        "benchmarks/discharge/refine_widths.tsv"
     params:
-        length=lambda wc: float(wc.L),
+        lengths=LENGTHS,
         widths=RESOLVED["widths"],
     script:
         "../scripts/refine_widths.py"

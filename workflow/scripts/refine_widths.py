@@ -2,4 +2,5 @@
 from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
-    pipeline.refine_widths(list(snakemake.input), snakemake.params.length, snakemake.params.widths, snakemake.output[0])
+    coarse = {length: list(snakemake.input[f"L{length}"]) for length in snakemake.params.lengths}
+    pipeline.refine_widths(coarse, snakemake.params.widths, list(snakemake.output))
