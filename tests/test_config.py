@@ -284,7 +284,9 @@ def test_figs_1_and_2_show_the_papers_size_when_it_is_run_else_the_largest():
     assert figure_length(100, [25, 75, 100]) == 100.0
 
 
-@pytest.mark.parametrize("name", ["config.yaml", "test.yaml", "midsize.yaml", "paper.yaml", "refined.yaml"])
+@pytest.mark.parametrize(
+    "name", ["config.yaml", "test.yaml", "midsize.yaml", "paper.yaml", "refined.yaml", "paper_refined.yaml"]
+)
 def test_every_shipped_configuration_is_valid(name):
     # as Snakemake reads them: the file updates the default configuration key by key
     from pathlib import Path

@@ -238,6 +238,30 @@ def test_report_has_the_figures_the_summary_and_the_configuration(project):
     assert "w = 1.0, 4.0" in html and "L = 15" in html and "95.0 %" in html and "pilesim" in html
 
 
+def test_cost_model_predicts_the_refined_paper_grid_cheaper_with_its_refined_widths(project):
+    import json
+
+    def predict(name):
+        proc = subprocess.run(
+            ["python", "-m", "pilesim.cost", "--configfile", str(REPO / "config" / name)]
+            + ["--results", "results", "--benchmarks", "benchmarks"],
+            cwd=project,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert proc.returncode == 0, proc.stderr
+        return json.loads(proc.stdout)
+
+    full, refined = predict("paper.yaml"), predict("paper_refined.yaml")
+    # the 13 widths of the 0.5 grid and up to four of the 0.25 grid within 1.0 of each L's peak, as
+    # predicted from this run's peaks (a peak at the grid's edge adds fewer)
+    per = refined["per_length"]
+    assert all(13 <= p["widths"] <= 17 for p in per) and any(p["widths"] > 13 for p in per)
+    assert refined["discharges"] == sum(p["piles"] * p["widths"] for p in per)
+    assert refined["core_hours"] < full["core_hours"]
+
+
 def test_cost_model_predicts_the_paper_scale_from_this_run(project):
     import json
 
