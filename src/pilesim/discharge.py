@@ -49,10 +49,11 @@ class DischargeProtocol:
     equilibrium: EquilibriumCriteria = field(default_factory=lambda: DISCHARGE_EQUILIBRIUM)
     detect_arch: bool = True
     #: "static": stop when the whole heap is at static equilibrium; "answer": when the grains within
-    #: w/2 + ``answer_margin`` of the centre are at rest (s and h are then fixed, even while the far
-    #: flanks creep: results/verification/stop_rule.csv measures it)
+    #: w/2 + ``answer_margin`` of the centre are at rest (results/verification/stop_rule.csv: on 390
+    #: discharges at L = 25 ... 125, a margin of 5 keeps every s and every h within 1e-3 for 1.8 % of
+    #: the steps; 3 let one late flank avalanche at L = 125 through unseen)
     stop: str = "static"
-    answer_margin: float = 3.0
+    answer_margin: float = 5.0
     #: the discharge's own time step as a fraction of the stability bound (None: the step of the
     #: Params in use, i.e. the bank's). The bank's rain sets the piles' structure (the spread of
     #: their heights moves with its step: results/verification/dt_observables.csv); a discharge
