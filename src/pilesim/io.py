@@ -199,19 +199,19 @@ def read_tables(paths: Iterable[PathLike]) -> pd.DataFrame:
 
 # ---------------------------------------------------------------------- the bank format
 def _bank_row(pile: Pile) -> dict[str, Any]:
-    pc, fc = pile.pair_contacts(), pile.floor_contacts()
+    a = pile.arrays()
     return {
         "pile_id": pile.pile_id,
         "meta": json.dumps(pile.meta, sort_keys=True),
-        "x": pile.grains["x"].to_numpy(np.float64),
-        "y": pile.grains["y"].to_numpy(np.float64),
-        "d": pile.grains["d"].to_numpy(np.float64),
-        "pair_i": pc["i"].to_numpy(np.int32),
-        "pair_j": pc["j"].to_numpy(np.int32),
-        "pair_spring": pc["spring"].to_numpy(np.float64),
-        "floor_i": fc["i"].to_numpy(np.int32),
-        "floor_site": fc["j"].to_numpy(np.int32),
-        "floor_spring": fc["spring"].to_numpy(np.float64),
+        "x": a["positions"][:, 0].copy(),
+        "y": a["positions"][:, 1].copy(),
+        "d": a["diameters"],
+        "pair_i": a["pair_i"].astype(np.int32),
+        "pair_j": a["pair_j"].astype(np.int32),
+        "pair_spring": a["pair_spring"],
+        "floor_i": a["floor_i"].astype(np.int32),
+        "floor_site": a["floor_site"].astype(np.int32),
+        "floor_spring": a["floor_spring"],
     }
 
 

@@ -38,12 +38,12 @@ def _explicit_floor_scene(pile, w: float, params: Params):
     sim.set_time_step(dt)
     sim.fix_grains(np.arange(n, sim.n))
     sim.set_exit(-params.removal_depth, 0.5 * pile.length)
-    pc, fc = pile.pair_contacts(), pile.floor_contacts()
-    fc = fc[particle_of_site[fc["j"].to_numpy()] >= 0]
+    a = pile.arrays()
+    kept = particle_of_site[a["floor_site"]] >= 0
     sim.set_springs(
-        np.concatenate([pc["i"], fc["i"]]),
-        np.concatenate([pc["j"], particle_of_site[fc["j"].to_numpy()]]),
-        np.concatenate([pc["spring"], fc["spring"]]),
+        np.concatenate([a["pair_i"], a["floor_i"][kept]]),
+        np.concatenate([a["pair_j"], particle_of_site[a["floor_site"][kept]]]),
+        np.concatenate([a["pair_spring"], a["floor_spring"][kept]]),
         [],
         [],
         [],
