@@ -61,3 +61,28 @@ def test_no_floor_means_no_floor_work():
     sim.run(1.0)
     assert sim.floor_force() == (0.0, 0.0) and sim.contact_count == 0
     assert sim.positions[0, 1] < 0  # nothing to stop it, and nothing removes it
+
+
+def test_touched_range_is_exactly_the_sites_within_reach():
+    # the walk out from the nearest site must find the same sites as testing every site,
+    # including at half-way points, past both ends of the lattice and below y = 0 (in the hole)
+    from pilesim.core.floor import touched_range
+
+    x_left, spacing, n_floor = -5.0, 0.1, 101
+    rng = np.random.default_rng(4)
+    sites = x_left + np.arange(n_floor) * spacing
+    points = [(x, y) for x, y in zip(rng.uniform(-6.0, 6.0, 4000), rng.uniform(-0.6, 0.6, 4000))]
+    points += [(x_left + (k + 0.5) * spacing, 0.545) for k in range(-3, n_floor + 2)]  # half-way
+    points += [(-5.57, 0.1), (5.57, 0.1), (-5.6, 0.0), (0.0, 0.55), (0.0, -0.549999)]
+    touching = 0
+    for x, y in points:
+        reach = 0.55
+        within = np.flatnonzero((x - sites) ** 2 + y * y < reach * reach)
+        kmin, kmax = touched_range(x, y, reach, x_left, spacing, 1.0 / spacing, n_floor)
+        if within.size == 0:
+            assert kmax < kmin, (x, y)
+        else:
+            assert (kmin, kmax) == (within[0], within[-1]), (x, y)
+            assert within.size == kmax - kmin + 1  # one run of sites
+            touching += 1
+    assert touching > 1000  # the sample really exercises contacts

@@ -340,6 +340,7 @@ class Simulation:
             if self.floor is None:
                 raise ValueError("floor springs given for a scene without a floor")
             b.window_start[fi] = -1
+            b.window_spring[fi] = 0.0  # a grain without a window holds no floor springs
             bad = place_floor_springs(
                 fi,
                 np.asarray(floor_site, dtype=np.int64),

@@ -19,18 +19,42 @@ FLOOR_WINDOW = 12
 
 
 @njit(inline="always")
-def lattice_range(x, y, radius, floor_radius, x_left, spacing, n_floor):
-    """First and last lattice index a disk at (x, y) can touch (kmax < kmin: none)."""
-    reach = radius + floor_radius
-    if y >= reach or y <= -reach:
+def _within_reach(x, y2, reach2, x_left, spacing, k):
+    """Lattice site k is within ``reach`` of (x, y): the one test that decides a floor contact."""
+    dx = x - (x_left + k * spacing)
+    return dx * dx + y2 < reach2
+
+
+@njit(inline="always")
+def touched_range(x, y, reach, x_left, spacing, inv_spacing, n_floor):
+    """First and last lattice site within ``reach`` of (x, y) (kmax < kmin: none).
+
+    The distance from a point to the sites of a line grows monotonically on
+    each side of the nearest site (also as rounded), so the sites within reach
+    are one run: walk out from the nearest site, with the very test the force
+    loop would make, instead of bounding the run by a half chord (a square
+    root and two divisions per grain and step).
+    """
+    y2 = y * y
+    reach2 = reach * reach
+    if not y2 < reach2:
         return 0, -1
-    half_chord = math.sqrt(reach * reach - y * y)
-    kmin = int(math.ceil((x - half_chord - x_left) / spacing))
-    kmax = int(math.floor((x + half_chord - x_left) / spacing))
-    if kmin < 0:
-        kmin = 0
-    if kmax > n_floor - 1:
-        kmax = n_floor - 1
+    last = n_floor - 1
+    k0 = min(max(int(math.floor((x - x_left) * inv_spacing + 0.5)), 0), last)
+    if not _within_reach(x, y2, reach2, x_left, spacing, k0):
+        # the rounded nearest site may be one off at a half-way point
+        if k0 < last and _within_reach(x, y2, reach2, x_left, spacing, k0 + 1):
+            k0 += 1
+        elif k0 > 0 and _within_reach(x, y2, reach2, x_left, spacing, k0 - 1):
+            k0 -= 1
+        else:
+            return 0, -1
+    kmin = k0
+    while kmin > 0 and _within_reach(x, y2, reach2, x_left, spacing, kmin - 1):
+        kmin -= 1
+    kmax = k0
+    while kmax < last and _within_reach(x, y2, reach2, x_left, spacing, kmax + 1):
+        kmax += 1
     return kmin, kmax
 
 

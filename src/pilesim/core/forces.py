@@ -6,7 +6,7 @@ import math
 from numba import njit
 
 from .contacts import normal_force, tangential_spring
-from .floor import FLOOR_WINDOW, lattice_range
+from .floor import FLOOR_WINDOW, touched_range
 from .state import FloatInfo, IntInfo, Status
 
 
@@ -29,6 +29,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
     clip_tensile, friction, gravity, max_overlap = law.clip_tensile, law.friction, law.gravity, law.max_overlap
     info_i, info_f = run.info_i, run.info_f
     n_floor = floor_present.shape[0]
+    inv_spacing = 1.0 / spacing
     contacts = 0
     sliding = 0
     floor_fx = 0.0
@@ -98,16 +99,17 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
 
         if use_floor:
             had_window = window_start[i] >= 0
-            kmin, kmax = lattice_range(xi, yi, ri, floor_radius, x_left, spacing, n_floor)
+            reach = ri + floor_radius
+            kmin, kmax = touched_range(xi, yi, reach, x_left, spacing, inv_spacing, n_floor)
             if kmax >= kmin or had_window:
                 old_start = window_start[i]
-                for s in range(FLOOR_WINDOW):
-                    scratch[s] = window_spring[i, s]
-                    window_spring[i, s] = 0.0
+                if had_window:  # a grain without a window holds no floor springs (all zero)
+                    for s in range(FLOOR_WINDOW):
+                        scratch[s] = window_spring[i, s]
+                        window_spring[i, s] = 0.0
                 window_start[i] = -1
-                reach = ri + floor_radius
-                # one pass over the candidate sites: the window starts at the first present site
-                # actually touched (a grain in the hole has removed sites within its reach)
+                # every site of kmin..kmax is within reach; the window starts at the first present
+                # one (a grain in the hole has removed sites within its reach)
                 first = -1
                 gamma_floor = 0.0
                 for k in range(kmin, kmax + 1):
@@ -115,8 +117,6 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                         continue
                     dx = xi - (x_left + k * spacing)
                     r2 = dx * dx + yi * yi
-                    if r2 >= reach * reach:
-                        continue
                     if first < 0:
                         first = k
                         window_start[i] = k
