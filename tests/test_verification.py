@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from pilesim import Params
+from pilesim import Floor, Params
 from pilesim import verification as v
 from pilesim.io import fixture_path, read_pile
 
@@ -44,12 +44,17 @@ def test_skipping_work_changes_no_result(leaves_out_table):
     assert t.loc["tangential springs when mu = 0", "agrees"] and t.loc["tangential springs when kt = 0", "agrees"]
 
 
-def test_lattice_floor_and_equilibrium_stop_save_time(leaves_out_table):
+def test_lattice_floor_equilibrium_stop_and_skipped_fall_save_work(leaves_out_table):
+    # the work is counted, not timed: on a shared machine a wall time can come out either way
+    # (it once did in CI), while these counts follow from the scenes alone
     t = leaves_out_table.set_index("work_skipped")
     lattice = [k for k in t.index if k.startswith("floor by lattice")][0]
-    # measured ~40 % and ~60 % on this machine; only the sign is asserted (timings are noisy)
-    assert t.loc[lattice, "saving"] > 0
-    assert t.loc["stop at equilibrium", "saving"] > 0
+    # the explicit floor carries every floor grain left beside the hole (w = 5) through each of the 3000 steps
+    floor_grains = int(Floor(read_pile(fixture_path()).length, 5.0).present().sum())
+    assert t.loc[lattice, "work_doing_it"] - t.loc[lattice, "work_skipping"] == floor_grains * 3000
+    # a fixed run of 3x the time to equilibrium takes about 3x the steps
+    assert t.loc["stop at equilibrium", "work_saving"] == pytest.approx(2 / 3, abs=0.01)
+    assert 0 < t.loc["free fall not simulated", "work_saving"] < 1
 
 
 def test_critical_width_error_shrinks_with_piles():

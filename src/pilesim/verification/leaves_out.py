@@ -68,11 +68,14 @@ def leaves_out(
     length_free_fall: float = DEFAULTS.free_fall_length,
     seeds: int = DEFAULTS.seeds,
 ) -> pd.DataFrame:
-    """Each skipped piece of work: the wall time with it skipped and done, and whether results agree."""
+    """Each skipped piece of work: the wall time with it skipped and done, the work itself counted
+    where it can be (``work_unit``: particle-steps or steps; deterministic, unlike the wall times of a
+    shared machine), and whether results agree."""
     rows = []
     params = Params()
 
-    def row(work, how, on, off, result_on, result_off, same, note=""):
+    def row(work, how, on, off, result_on, result_off, same, note="", counted=(np.nan, np.nan, "")):
+        work_on, work_off, unit = counted
         rows.append(
             {
                 "work_skipped": work,
@@ -80,6 +83,10 @@ def leaves_out(
                 "wall_s_skipping": on,
                 "wall_s_doing_it": off,
                 "saving": 1.0 - on / off if off > 0 else np.nan,
+                "work_unit": unit,
+                "work_skipping": work_on,
+                "work_doing_it": work_off,
+                "work_saving": 1.0 - work_on / work_off if work_off > 0 else np.nan,
                 "result_skipping": result_on,
                 "result_doing_it": result_off,
                 "agrees": bool(same),
@@ -114,6 +121,7 @@ def leaves_out(
         diff <= 3 * err + 1,
         f"L = {length_free_fall:g}, {seeds} piles; {skipped / (skipped + simulated):.0%} of the grain-steps "
         f"skipped ({simulated:.3g} simulated vs {simulated_full:.3g} with the fall); mean N within 3 standard errors",
+        (simulated, simulated_full, "particle-steps"),
     )
 
     # 2. floor by lattice lookup, no floor-floor pairs, fixed grains never integrated.  A flow
@@ -127,16 +135,16 @@ def leaves_out(
     def lattice(k):
         sim = restore(pile, params, Floor(pile.length, w))
         sim.step(k)
-        return by_id(sim, pile.n)
+        return by_id(sim, pile.n), sim.grain_steps
 
     def explicit(k):
         sim = _explicit_floor_scene(pile, w, params)
         sim.step(k)
-        return by_id(sim, pile.n)
+        return by_id(sim, pile.n), sim.grain_steps  # the floor grains are particle-steps too
 
-    early_a, early_b = lattice(1000), explicit(1000)
+    (early_a, _), (early_b, _) = lattice(1000), explicit(1000)
     gap = float(np.max(np.abs(early_a - early_b))) if early_a.shape == early_b.shape else np.inf
-    (_, t_on), (_, t_off) = _timed(lambda: lattice(steps)), _timed(lambda: explicit(steps))
+    ((_, work_on), t_on), ((_, work_off), t_off) = _timed(lambda: lattice(steps)), _timed(lambda: explicit(steps))
     row(
         "floor by lattice lookup (no floor neighbour search, no floor-floor pairs)",
         "floor grains as ordinary list particles with inv_m = 0",
@@ -146,6 +154,7 @@ def leaves_out(
         f"max |dx| after 1000 steps = {gap:.1e}",
         gap < 1e-9,
         f"L = {pile.length:g} pile, w = {w:g}, timed over {steps} steps: the same contact law, round-off apart",
+        (work_on, work_off, "particle-steps"),
     )
 
     # 3. no tangential work when mu = 0 (and kt = 0)
@@ -220,6 +229,7 @@ def leaves_out(
         f"s = {r_on.avalanche_size}, h = {r_on.centre_height:.4f}",
         f"s = {r_off.avalanche_size}, h = {r_off.centre_height:.4f}",
         r_on.avalanche_size == r_off.avalanche_size and abs(r_on.centre_height - r_off.centre_height) < 1e-3,
+        counted=(r_on.steps, r_off.steps, "steps"),
     )
     return pd.DataFrame(rows)
 
