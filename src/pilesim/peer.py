@@ -156,6 +156,10 @@ def main(argv: list[str] | None = None) -> int:
         },
         "ratio_pilesim_over_lammps_median": statistics.median(ratios),
         "ratio_runs": ratios,
+        # on a shared host a run is only ever slowed down, so each code's fastest run is the
+        # estimate least hurt by others' load; quote it beside the median
+        "ratio_of_fastest_runs": max(r["particle_steps_per_s"] for r in ours)
+        / max(r["particle_steps_per_s"] for r in theirs),
         "cpu": cpu_model(),
         "cpus": os.cpu_count(),
     }
