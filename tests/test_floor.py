@@ -68,7 +68,7 @@ def test_touched_range_is_exactly_the_sites_within_reach():
     # including at half-way points, past both ends of the lattice and below y = 0 (in the hole)
     from pilesim.core.floor import touched_range
 
-    x_left, spacing, n_floor = -5.0, 0.1, 101
+    x_left, spacing, n_floor, reach = -5.0, 0.1, 101, 0.55
     rng = np.random.default_rng(4)
     sites = x_left + np.arange(n_floor) * spacing
     points = [(x, y) for x, y in zip(rng.uniform(-6.0, 6.0, 4000), rng.uniform(-0.6, 0.6, 4000))]
@@ -76,7 +76,6 @@ def test_touched_range_is_exactly_the_sites_within_reach():
     points += [(-5.57, 0.1), (5.57, 0.1), (-5.6, 0.0), (0.0, 0.55), (0.0, -0.549999)]
     touching = 0
     for x, y in points:
-        reach = 0.55
         within = np.flatnonzero((x - sites) ** 2 + y * y < reach * reach)
         kmin, kmax = touched_range(x, y, reach, x_left, spacing, 1.0 / spacing, n_floor)
         if within.size == 0:

@@ -32,9 +32,13 @@ def test_work_precision_errors_fall_with_dt():
         assert e[0] < e[1]  # finer step (smaller dt_over_tc) first: smaller error
 
 
+LEAVES_OUT_STEPS, LEAVES_OUT_WIDTH = 3000, 5.0
+
+
 @pytest.fixture(scope="module")
 def leaves_out_table():
-    return v.leaves_out(read_pile(fixture_path()), steps=3000, length_free_fall=10.0, seeds=2)
+    pile = read_pile(fixture_path())
+    return v.leaves_out(pile, LEAVES_OUT_WIDTH, steps=LEAVES_OUT_STEPS, length_free_fall=10.0, seeds=2)
 
 
 def test_skipping_work_changes_no_result(leaves_out_table):
@@ -49,9 +53,9 @@ def test_lattice_floor_equilibrium_stop_and_skipped_fall_save_work(leaves_out_ta
     # (it once did in CI), while these counts follow from the scenes alone
     t = leaves_out_table.set_index("work_skipped")
     lattice = [k for k in t.index if k.startswith("floor by lattice")][0]
-    # the explicit floor carries every floor grain left beside the hole (w = 5) through each of the 3000 steps
-    floor_grains = int(Floor(read_pile(fixture_path()).length, 5.0).present().sum())
-    assert t.loc[lattice, "work_doing_it"] - t.loc[lattice, "work_skipping"] == floor_grains * 3000
+    # the explicit floor carries every floor grain left beside the hole through each step
+    floor_grains = int(Floor(read_pile(fixture_path()).length, LEAVES_OUT_WIDTH).present().sum())
+    assert t.loc[lattice, "work_doing_it"] - t.loc[lattice, "work_skipping"] == floor_grains * LEAVES_OUT_STEPS
     # a fixed run of 3x the time to equilibrium takes about 3x the steps
     assert t.loc["stop at equilibrium", "work_saving"] == pytest.approx(2 / 3, abs=0.01)
     assert 0 < t.loc["free fall not simulated", "work_saving"] < 1

@@ -121,7 +121,7 @@ def leaves_out(
         diff <= 3 * err + 1,
         f"L = {length_free_fall:g}, {seeds} piles; {skipped / (skipped + simulated):.0%} of the grain-steps "
         f"skipped ({simulated:.3g} simulated vs {simulated_full:.3g} with the fall); mean N within 3 standard errors",
-        (simulated, simulated_full, "particle-steps"),
+        counted=(simulated, simulated_full, "particle-steps"),
     )
 
     # 2. floor by lattice lookup, no floor-floor pairs, fixed grains never integrated.  A flow
@@ -154,7 +154,7 @@ def leaves_out(
         f"max |dx| after 1000 steps = {gap:.1e}",
         gap < 1e-9,
         f"L = {pile.length:g} pile, w = {w:g}, timed over {steps} steps: the same contact law, round-off apart",
-        (work_on, work_off, "particle-steps"),
+        counted=(work_on, work_off, "particle-steps"),
     )
 
     # 3. no tangential work when mu = 0 (and kt = 0)
