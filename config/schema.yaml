@@ -151,6 +151,7 @@ properties:
             refine: {type: ["object", "null"]}
       dt_safeties: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
       dt_stage_safeties: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
+      rain_stop_windows: {type: array, minItems: 2, uniqueItems: true, items: {type: integer, minimum: 1}}
   limits:
     description: >
       sane upper bounds that stop a mistyped value before it runs for days or

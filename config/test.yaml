@@ -25,6 +25,7 @@ verification:
   dt_piles: [3]
   dt_safeties: [0.04, 0.16]
   dt_stage_safeties: [0.04, 0.16]
+  rain_stop_windows: [10, 5]
   pile_count_lengths: [10]
   pile_count_piles: [2]
   refine_lengths: [15]

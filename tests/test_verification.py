@@ -160,6 +160,39 @@ def test_a_rain_step_study_compares_independent_rains():
     assert len(verdict(t, "cpu_s_per_pile")) == 2
 
 
+def test_a_rain_stop_study_pairs_each_window_with_the_longest():
+    from pilesim.deposition import DepositionProtocol
+    from pilesim.verification.rain_stop import rain_stop_observables, rain_stop_summary
+
+    widths = [1.0, 2.0, 3.0]
+    t = rain_stop_observables({10.0: 4}, widths, (5, 10), seed=2, replicates=50)
+    assert list(dict.fromkeys(t["stationary_window"])) == [10, 5]  # the longest is the reference
+    ref = t[t["stationary_window"] == 10]
+    assert ref["indistinguishable"].all() and (ref["z"].fillna(0.0) == 0.0).all()
+    bank = {"N", "F(N)", "bank_mean_h_over_L", "bank_sigma_h_over_L"}
+    assert bank | {"mean_h_over_L", "sigma_h_over_L", "F(s)", "w_c"} == set(t["observable"])
+    assert set(t[t["observable"] == "F(s)"]["w"]) == set(widths)
+    assert (t["cpu_s_per_pile"] > 0).all() and (t["layers"] >= DepositionProtocol().min_layers).all()
+    summary = rain_stop_summary(t)
+    assert list(summary["L"]) == [10.0, "all", 10.0, "all"]
+    assert summary["differ"].iloc[0] == 0 and summary["observables"].iloc[0] == len(ref)
+
+
+def test_a_window_that_changes_no_pile_changes_no_observable():
+    # a tolerance every heap count meets: both windows stop the rain at the minimum, the same
+    # piles, so every paired difference is exactly zero and nothing may be flagged
+    from pilesim.deposition import DepositionProtocol
+    from pilesim.verification.rain_stop import rain_stop_observables
+
+    at_once = DepositionProtocol(min_layers=25, stationary_tolerance=10.0)
+    t = rain_stop_observables({10.0: 4}, [1.0, 3.0], (10, 5), seed=2, replicates=50, deposition=at_once)
+    assert (t["layers"] == 25).all()
+    short = t[t["stationary_window"] == 5]
+    assert short["indistinguishable"].all()
+    assert (short["value"].fillna(-1.0) == short["reference"].fillna(-1.0)).all()
+    assert (short.dropna(subset=["identical_s"])["identical_s"] == 1.0).all()
+
+
 def test_a_refined_grid_finds_the_fine_grids_peak_with_fewer_discharges():
     from pilesim.verification.refinement import refinement_markdown, refinement_study
 

@@ -207,6 +207,7 @@ def test_verification_target_writes_its_tables_and_figures(project):
         "dt_observables",
         "dt_discharge",
         "dt_relaxation",
+        "rain_stop",
     ):
         assert (out / f"{name}.csv").stat().st_size > 100
     for name in ("work_precision", "statistical_accuracy", "critical_width_vs_piles"):
@@ -218,8 +219,11 @@ def test_verification_target_writes_its_tables_and_figures(project):
 
     assert "step_saving" in (out / "stop_rule_summary.csv").read_text()
     assert "differ_by_chance_95" in (out / "dt_observables_verdict.csv").read_text()
-    for name in ("dt_observables", "dt_discharge", "dt_relaxation"):
+    for name in ("dt_observables", "dt_discharge", "dt_relaxation", "rain_stop"):
         assert (project / "figures" / "verification" / f"{name}.png").stat().st_size > 1000
+    # the rain's stop rule: each window of config/test.yaml against the longest, at every L
+    rain = pd.read_csv(out / "rain_stop_summary.csv")
+    assert set(rain["stationary_window"]) == {10, 5} and (rain["observables"] > 0).all()
     # each stage's own step: the finest is the reference, every step has its verdict
     for stage in ("discharge", "relaxation"):
         v = pd.read_csv(out / f"dt_{stage}_verdict.csv")

@@ -687,6 +687,46 @@ def verification_dt_stage(
     verification_dt_observables(tables, out, verdict_out, figures, cpu)
 
 
+def verification_rain_stop_length(
+    length: float,
+    piles: int,
+    widths: Sequence[float],
+    windows: Sequence[int],
+    seed: int,
+    replicates: int,
+    physics: dict,
+    deposition: dict,
+    protocol: dict,
+    out: str,
+) -> None:
+    """The rain's stop rule at one L: one bank per stationary window, each discharged at every
+    width, against the longest window's (:mod:`pilesim.verification.rain_stop`)."""
+    from .verification.rain_stop import rain_stop_observables
+
+    table = rain_stop_observables(
+        {float(length): int(piles)},
+        widths,
+        windows,
+        int(seed),
+        int(replicates),
+        make_params(physics),
+        make_deposition(deposition),
+        make_discharge(protocol),
+    )
+    _verification_table(f"rain_stop L={length:g}", table, out)
+
+
+def verification_rain_stop(tables: Sequence[str], out: str, summary_out: str, figures: Sequence[str]) -> None:
+    """The rain's stop rule at every L: the whole table, its summary per window and L, the figure."""
+    from .plots import verification as vp
+    from .verification.rain_stop import rain_stop_summary
+
+    table = _gathered(tables, "unstable")
+    write_csv(table, out)
+    _verification_table(Path(summary_out).stem, rain_stop_summary(table), summary_out)
+    vp.dt_observables(table, figures, "cpu_s_per_pile", by="stationary_window", reference="longest window")
+
+
 def verification_refinement_length(
     length: float,
     piles: int,

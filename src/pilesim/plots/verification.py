@@ -119,33 +119,49 @@ def critical_width_vs_piles(table: pd.DataFrame, outputs) -> None:
         save(fig, outputs)
 
 
-def dt_observables(table: pd.DataFrame, outputs, cpu: str = "cpu_s_per_discharge") -> None:
-    """Each observable's deviation from the finest step, in units of its combined error (|z|; F(s):
-    the KS statistic's 1 - p), against the CPU time (per discharge, or per pile: ``cpu``), one panel per L."""
+def dt_observables(
+    table: pd.DataFrame,
+    outputs,
+    cpu: str = "cpu_s_per_discharge",
+    by: str = "dt_safety",
+    reference: str = "finest step",
+) -> None:
+    """Each observable's deviation from the reference (the finest step; or the setting ``by`` names),
+    in units of its combined error (|z|; F(s): the KS statistic's 1 - p), against the CPU time (per
+    discharge, or per pile: ``cpu``), one panel per L."""
     compared = table[table["observable"] != "stable"]
     lengths = sorted(compared["L"].unique())
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(
             1, len(lengths), figsize=(COLUMN_WIDTH * len(lengths), 2.6), squeeze=False, constrained_layout=True
         )
-        markers = {"N": "s", "mean_h_over_L": "o", "sigma_h_over_L": "^", "w_c": "D"}
+        markers = {
+            "N": "s",
+            "bank_mean_h_over_L": "v",
+            "bank_sigma_h_over_L": "<",
+            "mean_h_over_L": "o",
+            "sigma_h_over_L": "^",
+            "w_c": "D",
+        }
         for ax, length in zip(axes[0], lengths):
             g = compared[compared["L"] == length]
             for obs, marker in markers.items():
                 part = g[g["observable"] == obs].dropna(subset=["z"])
-                worst = part.assign(az=part["z"].abs()).groupby("dt_safety").agg(az=("az", "max"), cpu=(cpu, "first"))
+                if part.empty:
+                    continue
+                worst = part.assign(az=part["z"].abs()).groupby(by).agg(az=("az", "max"), cpu=(cpu, "first"))
                 ax.plot(worst["cpu"], worst["az"], marker=marker, ls="-", label=f"max |z| {obs.replace('_', ' ')}")
             for dist in ("F(s)", "F(N)"):
-                ks = g[g["observable"] == dist].groupby("dt_safety").agg(p=("ks_p", "min"), cpu=(cpu, "first"))
+                ks = g[g["observable"] == dist].groupby(by).agg(p=("ks_p", "min"), cpu=(cpu, "first"))
                 if len(ks):
                     ax.plot(ks["cpu"], 1.959964 * (1 - ks["p"]) / 0.95, "x:", label=f"{dist}: 1.96 (1 - min KS p)/0.95")
-            for s, r in g.groupby("dt_safety")[cpu].first().items():
+            for s, r in g.groupby(by)[cpu].first().items():
                 ax.annotate(f"{s:g}", (r, 0.05), fontsize=5, rotation=90)
             ax.axhline(1.959964, color="k", lw=0.6, ls="--")
             ax.set_xscale("log")
             ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
             ax.set_xlabel("CPU per discharge (s)" if cpu == "cpu_s_per_discharge" else "CPU per pile (s)")
-            ax.set_ylabel("deviation from the finest step")
-            ax.set_title(f"L = {length:g} (labels: dt_safety)", fontsize=8)
+            ax.set_ylabel(f"deviation from the {reference}")
+            ax.set_title(f"L = {length:g} (labels: {by})", fontsize=8)
         axes[0][0].legend(frameon=False, fontsize=5)
         save(fig, outputs)

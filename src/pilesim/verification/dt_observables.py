@@ -343,8 +343,6 @@ def discharge_dt_observables(
             for s, (d, _, error) in runs.items()
             if s == dt_safeties[0] or not (error or d.empty or len(d) != len(ref_d))
         }
-        ref_table, ref_reps, ref_mean_b, ref_c = stats[dt_safeties[0]]
-        ref_s = ref_d.set_index(["pile_id", "w"])["avalanche_size"]
         for s in dt_safeties:
             d, cpu, error = runs[s]
             base = {
@@ -369,59 +367,30 @@ def discharge_dt_observables(
                     }
                 )
                 continue
-            table, reps, mean_b, c = stats[s]
-            for k, (row, ref) in enumerate(zip(table.itertuples(), ref_table.itertuples())):
-                for name, value, ref_value, rep, ref_rep in (
-                    ("mean_h_over_L", row.mean_h_over_L, ref.mean_h_over_L, mean_b[:, k], ref_mean_b[:, k]),
-                    (
-                        "sigma_h_over_L",
-                        row.sigma_h_over_L,
-                        ref.sigma_h_over_L,
-                        reps[:, k],
-                        ref_reps[:, k],
-                    ),
-                ):
-                    z = _paired_z(rep, ref_rep, value, ref_value, HEIGHT_RESOLUTION / length)
-                    rows.append(
-                        {
-                            **base,
-                            "observable": name,
-                            "w": row.w,
-                            "value": value,
-                            "reference": ref_value,
-                            "z": z,
-                            "ks_p": np.nan,
-                            "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
-                        }
-                    )
-            sizes = d.set_index(["pile_id", "w"])["avalanche_size"]
-            for w in sorted(d["w"].unique()):
-                a = sizes.xs(w, level="w")
-                b = ref_s.xs(w, level="w")
-                p = 1.0 if s == dt_safeties[0] else float(ks_2samp(a.to_numpy(), b.to_numpy()).pvalue)
-                rows.append(
-                    {
-                        **base,
-                        "observable": "F(s)",
-                        "w": float(w),
-                        "value": float(a.mean()),
-                        "reference": float(b.mean()),
-                        "z": np.nan,
-                        "ks_p": p,
-                        "identical_s": float(np.mean(a.to_numpy() == b.loc[a.index].to_numpy())),
-                        "indistinguishable": p > 0.05,
-                    }
-                )
-            # the fits themselves, flagged or not: a flag says the sample does not locate the peak
-            # well, which the paired bootstrap spread already carries
-            value = c.fit.centre if c.fit.ok else np.nan
-            ref_value = ref_c.fit.centre if ref_c.fit.ok else np.nan
-            z = _paired_z(c.centres, ref_c.centres, value, ref_value)
+            rows += _paired_discharge_rows(base, stats[s], stats[dt_safeties[0]], d, ref_d, s == dt_safeties[0])
+    return pd.DataFrame(rows)
+
+
+def _paired_discharge_rows(base: dict, stats, ref_stats, d: pd.DataFrame, ref_d: pd.DataFrame, is_reference: bool):
+    """The discharge observables of one setting against the reference's, on the same piles
+    (:func:`_paired_statistics` of each): <h>/L, sigma_h/L and w_c by the paired bootstrap z,
+    F(s) by a two-sample KS test with the share of identical s."""
+    table, reps, mean_b, c = stats
+    ref_table, ref_reps, ref_mean_b, ref_c = ref_stats
+    resolution = HEIGHT_RESOLUTION / base["L"]
+    ref_s = ref_d.set_index(["pile_id", "w"])["avalanche_size"]
+    rows = []
+    for k, (row, ref) in enumerate(zip(table.itertuples(), ref_table.itertuples())):
+        for name, value, ref_value, rep, ref_rep in (
+            ("mean_h_over_L", row.mean_h_over_L, ref.mean_h_over_L, mean_b[:, k], ref_mean_b[:, k]),
+            ("sigma_h_over_L", row.sigma_h_over_L, ref.sigma_h_over_L, reps[:, k], ref_reps[:, k]),
+        ):
+            z = _paired_z(rep, ref_rep, value, ref_value, resolution)
             rows.append(
                 {
                     **base,
-                    "observable": "w_c",
-                    "w": np.nan,
+                    "observable": name,
+                    "w": row.w,
                     "value": value,
                     "reference": ref_value,
                     "z": z,
@@ -429,7 +398,42 @@ def discharge_dt_observables(
                     "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
                 }
             )
-    return pd.DataFrame(rows)
+    sizes = d.set_index(["pile_id", "w"])["avalanche_size"]
+    for w in sorted(d["w"].unique()):
+        a = sizes.xs(w, level="w")
+        b = ref_s.xs(w, level="w")
+        p = 1.0 if is_reference else float(ks_2samp(a.to_numpy(), b.to_numpy()).pvalue)
+        rows.append(
+            {
+                **base,
+                "observable": "F(s)",
+                "w": float(w),
+                "value": float(a.mean()),
+                "reference": float(b.mean()),
+                "z": np.nan,
+                "ks_p": p,
+                "identical_s": float(np.mean(a.to_numpy() == b.loc[a.index].to_numpy())),
+                "indistinguishable": p > 0.05,
+            }
+        )
+    # the fits themselves, flagged or not: a flag says the sample does not locate the peak
+    # well, which the paired bootstrap spread already carries
+    value = c.fit.centre if c.fit.ok else np.nan
+    ref_value = ref_c.fit.centre if ref_c.fit.ok else np.nan
+    z = _paired_z(c.centres, ref_c.centres, value, ref_value)
+    rows.append(
+        {
+            **base,
+            "observable": "w_c",
+            "w": np.nan,
+            "value": value,
+            "reference": ref_value,
+            "z": z,
+            "ks_p": np.nan,
+            "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
+        }
+    )
+    return rows
 
 
 def relaxation_dt_observables(
@@ -516,43 +520,52 @@ def _deposition_dt_observables(
                     }
                 )
                 continue
-            for name, a, b, res in (
-                ("N", ns, ref_n, 0.0),
-                ("mean_h_over_L", hs, ref_h, HEIGHT_RESOLUTION / length),
-            ):
-                z = _paired_z(a[picks].mean(axis=1), b[picks].mean(axis=1), float(a.mean()), float(b.mean()), res)
-                rows.append(
-                    {
-                        **base,
-                        "observable": name,
-                        "value": float(a.mean()),
-                        "reference": float(b.mean()),
-                        "z": z,
-                        "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
-                    }
-                )
-            a_sd, b_sd = hs[picks].std(axis=1, ddof=1), ref_h[picks].std(axis=1, ddof=1)
-            z = _paired_z(a_sd, b_sd, float(hs.std(ddof=1)), float(ref_h.std(ddof=1)), HEIGHT_RESOLUTION / length)
-            rows.append(
-                {
-                    **base,
-                    "observable": "sigma_h_over_L",
-                    "value": float(hs.std(ddof=1)),
-                    "reference": float(ref_h.std(ddof=1)),
-                    "z": z,
-                    "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
-                }
-            )
-            p = 1.0 if s == steps[0] else float(ks_2samp(ns, ref_n).pvalue)
-            rows.append(
-                {
-                    **base,
-                    "observable": "F(N)",
-                    "value": float(np.median(ns)),
-                    "reference": float(np.median(ref_n)),
-                    "z": np.nan,
-                    "ks_p": p,
-                    "indistinguishable": p > 0.05,
-                }
-            )
+            rows += _paired_bank_rows(base, ns, hs, ref_n, ref_h, picks, s == steps[0])
     return pd.DataFrame(rows)
+
+
+def _paired_bank_rows(base: dict, ns, hs, ref_n, ref_h, picks, is_reference: bool) -> list[dict]:
+    """The observables of a bank against the reference bank's, the same pile ids drawn in both:
+    N and the centre height h/L (mean, spread) by the paired bootstrap z, F(N) by a KS test."""
+    resolution = HEIGHT_RESOLUTION / base["L"]
+    rows = []
+    for name, a, b, res in (
+        ("N", ns, ref_n, 0.0),
+        ("mean_h_over_L", hs, ref_h, resolution),
+    ):
+        z = _paired_z(a[picks].mean(axis=1), b[picks].mean(axis=1), float(a.mean()), float(b.mean()), res)
+        rows.append(
+            {
+                **base,
+                "observable": name,
+                "value": float(a.mean()),
+                "reference": float(b.mean()),
+                "z": z,
+                "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
+            }
+        )
+    a_sd, b_sd = hs[picks].std(axis=1, ddof=1), ref_h[picks].std(axis=1, ddof=1)
+    z = _paired_z(a_sd, b_sd, float(hs.std(ddof=1)), float(ref_h.std(ddof=1)), resolution)
+    rows.append(
+        {
+            **base,
+            "observable": "sigma_h_over_L",
+            "value": float(hs.std(ddof=1)),
+            "reference": float(ref_h.std(ddof=1)),
+            "z": z,
+            "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
+        }
+    )
+    p = 1.0 if is_reference else float(ks_2samp(ns, ref_n).pvalue)
+    rows.append(
+        {
+            **base,
+            "observable": "F(N)",
+            "value": float(np.median(ns)),
+            "reference": float(np.median(ref_n)),
+            "z": np.nan,
+            "ks_p": p,
+            "indistinguishable": p > 0.05,
+        }
+    )
+    return rows

@@ -17,7 +17,8 @@ class VerificationSettings:
     finest is the reference) of the time-step study of every observable;
     ``dt_stage_safeties``: the steps of the two studies that give one stage its own
     step (the discharges of one bank; the relaxation after one rain), at the same
-    lengths and piles;
+    lengths and piles; ``rain_stop_windows``: the stationary windows (layers) of the rain's stop
+    rule compared at the same lengths and piles (the longest is the reference);
     ``pile_count_*``: the lengths and piles per length of the pile-count study
     (N under each open choice of the deposition protocol); ``refine_*``: the lengths, piles per
     length and width grids of the study of what a refined grid buys (each grid as the
@@ -38,6 +39,7 @@ class VerificationSettings:
     dt_piles: tuple[int, ...] = (32, 32, 6)
     dt_safeties: tuple[float, ...] = (0.04, 0.08, 0.16, 0.24, 0.32, 0.48)
     dt_stage_safeties: tuple[float, ...] = (0.04, 0.08, 0.12, 0.16, 0.24, 0.32)
+    rain_stop_windows: tuple[int, ...] = (10, 7, 5)
     pile_count_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
     pile_count_piles: tuple[int, ...] = (16, 8, 4)
     refine_lengths: tuple[float, ...] = (50.0, 75.0)
