@@ -6,7 +6,6 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import curve_fit
 
 
 def gaussian(w, amplitude, centre, width, base):
@@ -55,6 +54,10 @@ def fit_peak(w, sigma, sigma_err=None, model: str = PEAK_MODEL, window: float | 
     range; ``ok`` is False when the fit fails or its centre sits on an end of
     the fitted range (no peak inside).
     """
+    # SciPy here, not at the top: the configuration imports this module's names, and SciPy was a
+    # third of the start-up of every deposition and discharge job, which never fit
+    from scipy.optimize import curve_fit
+
     if model not in PEAKS:
         raise ValueError(f"unknown peak model {model!r}; choose one of {sorted(PEAKS)}")
     w = np.asarray(w, float)
