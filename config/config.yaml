@@ -9,7 +9,10 @@
 lengths: [25, 50, 75, 100, 125]
 widths: {min: 1.0, max: 7.0, step: 0.5}
 piles: {25: 48, 50: 32, 75: 24, 100: 16, 125: 8}
-chunk_size: 8
+# Piles per job, per L: a job's start-up (interpreter, imports, kernel cache: about 1.3 s) cost more
+# than the eight discharges of a job at L = 25 (0.03 s each), so the small sizes run all their piles
+# in one job per width (7 deposition and 91 discharge jobs instead of 16 and 208; the same results).
+chunk_size: {25: 48, 50: 32, 75: 12, 100: 8, 125: 8}
 seed: 2010
 
 figures:
@@ -24,9 +27,11 @@ scenarios:
     params: {diameter_min: 0.8, diameter_max: 1.2}
     lengths: [25, 50, 75]
     piles: {25: 32, 50: 16, 75: 16}
+    chunk_size: {25: 32, 50: 16, 75: 8}
     figures: {fig1: {length: 75}, fig2: {length: 75}}
   dispersion_40:
     params: {diameter_min: 0.6, diameter_max: 1.4}
     lengths: [25, 50, 75]
     piles: {25: 32, 50: 16, 75: 16}
+    chunk_size: {25: 32, 50: 16, 75: 8}
     figures: {fig1: {length: 75}, fig2: {length: 75}}

@@ -52,9 +52,12 @@ properties:
     type: object
     additionalProperties: {type: integer, minimum: 1}
   chunk_size:
-    description: piles per deposition and per discharge job
-    type: integer
-    minimum: 1
+    description: >
+      piles per deposition and per discharge job: one number for every L, or one per L
+      (a job then carries about the same work at every size)
+    oneOf:
+      - {type: integer, minimum: 1}
+      - {type: object, additionalProperties: {type: integer, minimum: 1}}
   seed:
     description: base seed; pile k at length L uses the stream (seed, L, k)
     type: integer

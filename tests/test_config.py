@@ -20,6 +20,34 @@ def test_chunks_are_whole_and_stable():
     assert pile_chunks(8, 2)[:3] == pile_chunks(6, 2)  # adding piles adds chunks, changes none
 
 
+def test_chunk_size_is_one_number_or_one_per_length():
+    from pilesim.config import chunk_size_for, length_chunks
+
+    one = _config(lengths=[10, 20], piles={10: 4, 20: 4})
+    per = _config(lengths=[10, 20], piles={10: 4, 20: 4}, chunk_size={"10": 4, 20: 1})
+    assert [chunk_size_for(one, x) for x in (10, 20)] == [2, 2]
+    assert length_chunks(per, 10.0) == [[0, 1, 2, 3]] and length_chunks(per, 20) == [[0], [1], [2], [3]]
+    check_config(per)
+    # every L needs its size, and its piles in whole chunks of it
+    with pytest.raises(ValueError, match="'chunk_size'.*L = 20"):
+        check_config(_config(lengths=[10, 20], piles={10: 4, 20: 4}, chunk_size={10: 2}))
+    with pytest.raises(ValueError, match="'piles': 4 piles for L = 20 is not a multiple of chunk_size = 3"):
+        check_config(_config(lengths=[10, 20], piles={10: 4, 20: 4}, chunk_size={10: 2, 20: 3}))
+
+
+def test_the_default_study_gives_every_job_comparable_work():
+    # per L, so that the small sizes do not run a job (1.3 s of start-up) per eight 0.03-s discharges
+    from pathlib import Path
+
+    import yaml
+
+    from pilesim.config import chunk_size_for, length_chunks
+
+    study = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "config.yaml").read_text())
+    assert [len(length_chunks(study, x)) for x in study["lengths"]] == [1, 1, 2, 2, 1]
+    assert chunk_size_for(study, 25) == study["piles"][25]
+
+
 def _config(**changes):
     base = {
         "lengths": [10],

@@ -296,6 +296,19 @@ def test_cost_model_predicts_the_paper_scale_from_this_run(project):
     # costs grow with L (calibrated on L = 10, 15 here)
     per = out["per_length"]
     assert per[-1]["deposit_core_h"] / per[-1]["piles"] > per[0]["deposit_core_h"] / per[0]["piles"]
+    # the default study's piles per job, one number per L: its jobs as the workflow plans them
+    proc = subprocess.run(
+        ["python", "-m", "pilesim.cost", "--configfile", str(REPO / "config" / "config.yaml")]
+        + ["--results", "results", "--benchmarks", "benchmarks"],
+        cwd=project,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    default = json.loads(proc.stdout)
+    assert [p["chunks"] for p in default["per_length"]] == [1, 1, 2, 2, 1]
+    assert default["jobs"] == 1 + 7 * (1 + 13)
 
 
 def test_two_clean_copies_give_byte_identical_results_and_figures(project, tmp_path_factory):
@@ -361,10 +374,10 @@ def test_a_partial_configfile_updates_the_default_configuration(project):
     # Snakemake's documented behaviour: --configfile and --config update config/config.yaml key by key
     (project / "partial.yaml").write_text("lengths: [25]\n")
     jobs = planned_jobs(project, "partial.yaml")
-    from pilesim.config import width_grid
+    from pilesim.config import length_chunks, width_grid
 
     default = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    chunks = default["piles"][25] // default["chunk_size"]  # the default study's piles at L = 25
+    chunks = len(length_chunks(default, 25))  # the default study's jobs at L = 25
     assert jobs.get("deposit_chunk") == chunks
     assert jobs.get("discharge_chunk") == chunks * len(width_grid(default["widths"]))  # at its widths
     # items of a --config list arrive as text ('15'): read as numbers

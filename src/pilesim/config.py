@@ -135,6 +135,25 @@ def piles_for(config: dict[str, Any], length: float) -> int:
     raise ValueError(f"piles: no entry for L = {length:g}")
 
 
+def chunk_size_for(config: dict[str, Any], length: float) -> int:
+    """Piles per deposition and per discharge job at L: ``chunk_size``, one number for every L or
+    one per L. Per L, a job can carry about the same work at every size: a discharge at L = 25 costs
+    a fiftieth of one at L = 125, and a job's start-up (interpreter, imports, kernel cache) costs
+    more than eight of them."""
+    size = config["chunk_size"]
+    if not isinstance(size, dict):
+        return int(size)
+    for key, value in size.items():
+        if float(key) == float(length):
+            return int(value)
+    raise ValueError(f"chunk_size: no entry for L = {length:g} (give one number, or one per L)")
+
+
+def length_chunks(config: dict[str, Any], length: float) -> list[list[int]]:
+    """The pile ids of each job at L."""
+    return pile_chunks(piles_for(config, length), chunk_size_for(config, length))
+
+
 def make_params(values: dict[str, Any] | None) -> Params:
     return Params.from_dict(dict(values or {}))
 
@@ -306,9 +325,9 @@ def check_config(config: dict[str, Any]) -> dict[str, Any]:
         if fine < 1e-4:
             raise ValueError("config key 'widths.refine.step': finer than 1e-4, widths would share a name")
     # piles: whole chunks, within the limit
-    chunk = int(config["chunk_size"])
     for length in lengths:
         n = _named("piles", piles_for, config, length)
+        chunk = _named("chunk_size", chunk_size_for, config, length)
         if n % chunk:
             raise ValueError(
                 f"config key 'piles': {n} piles for L = {length:g} is not a multiple of chunk_size = "

@@ -5,11 +5,12 @@ from pilesim.core import kernel_hash
 from pilesim.io import read_json
 from pilesim.config import (
     check_config,
+    chunk_size_for,
     figure_length,
     scenario_config,
     format_length,
     format_width,
-    pile_chunks,
+    length_chunks,
     piles_for,
     width_grid,
 )
@@ -53,13 +54,11 @@ wildcard_constraints:
 
 
 def chunk_ids(length):
-    return list(
-        range(len(pile_chunks(piles_for(config, float(length)), config["chunk_size"])))
-    )
+    return list(range(len(length_chunks(config, float(length)))))
 
 
 def piles_of_chunk(length, k):
-    return pile_chunks(piles_for(config, float(length)), config["chunk_size"])[int(k)]
+    return length_chunks(config, float(length))[int(k)]
 
 
 def bank_chunks(wildcards):
@@ -140,7 +139,7 @@ def fig1_widths():
 
 
 def bank_chunk_of_pile(length, pile_id):
-    size = config["chunk_size"]
+    size = chunk_size_for(config, float(length))
     return f"results/L{length}/piles/chunk{int(pile_id) // size}.parquet"
 
 
@@ -174,10 +173,7 @@ def study_files(study):
     cfg = config if study == "base" else scenario_config(config, study)
     root = "" if study == "base" else f"scenarios/{study}/"
     lengths = [format_length(length) for length in cfg["lengths"]]
-    chunks = {
-        L: range(len(pile_chunks(piles_for(cfg, float(L)), cfg["chunk_size"])))
-        for L in lengths
-    }
+    chunks = {L: range(len(length_chunks(cfg, float(L)))) for L in lengths}
     return {
         "config": f"{root}results/config_used.yaml",
         "banks": [f"{root}results/L{L}/bank.parquet" for L in lengths],
