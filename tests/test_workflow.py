@@ -242,22 +242,24 @@ def test_report_has_the_figures_the_summary_and_the_configuration(project):
     assert "w = 1.0, 4.0" in html and "L = 15" in html and "95.0 %" in html and "pilesim" in html
 
 
-def test_cost_model_predicts_the_refined_paper_grid_cheaper_with_its_refined_widths(project):
+def cost_prediction(project, name: str, *options: str) -> dict:
+    """``python -m pilesim.cost`` for config/<name>, calibrated on the project's finished test run."""
     import json
 
-    def predict(name):
-        proc = subprocess.run(
-            ["python", "-m", "pilesim.cost", "--configfile", str(REPO / "config" / name)]
-            + ["--results", "results", "--benchmarks", "benchmarks"],
-            cwd=project,
-            capture_output=True,
-            text=True,
-            timeout=300,
-        )
-        assert proc.returncode == 0, proc.stderr
-        return json.loads(proc.stdout)
+    proc = subprocess.run(
+        ["python", "-m", "pilesim.cost", "--configfile", str(REPO / "config" / name)]
+        + ["--results", "results", "--benchmarks", "benchmarks", *options],
+        cwd=project,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout)
 
-    full, refined = predict("paper.yaml"), predict("paper_refined.yaml")
+
+def test_cost_model_predicts_the_refined_paper_grid_cheaper_with_its_refined_widths(project):
+    full, refined = cost_prediction(project, "paper.yaml"), cost_prediction(project, "paper_refined.yaml")
     # the 13 widths of the 0.5 grid and up to four of the 0.25 grid within 1.0 of each L's peak, as
     # predicted from this run's peaks (a peak at the grid's edge adds fewer)
     per = refined["per_length"]
@@ -267,29 +269,7 @@ def test_cost_model_predicts_the_refined_paper_grid_cheaper_with_its_refined_wid
 
 
 def test_cost_model_predicts_the_paper_scale_from_this_run(project):
-    import json
-
-    proc = subprocess.run(
-        [
-            "python",
-            "-m",
-            "pilesim.cost",
-            "--configfile",
-            str(REPO / "config" / "paper.yaml"),
-            "--results",
-            "results",
-            "--benchmarks",
-            "benchmarks",
-            "--cores",
-            "128",
-        ],
-        cwd=project,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert proc.returncode == 0, proc.stderr
-    out = json.loads(proc.stdout)
+    out = cost_prediction(project, "paper.yaml", "--cores", "128")
     assert out["discharges"] == (10000 * 2 + 5000 * 2 + 1000) * 31
     assert out["core_hours"] > 0 and out["wall_hours_on_cores"] >= out["core_hours"] / 128
     assert [p["L"] for p in out["per_length"]] == [25.0, 50.0, 75.0, 100.0, 125.0]
@@ -297,16 +277,7 @@ def test_cost_model_predicts_the_paper_scale_from_this_run(project):
     per = out["per_length"]
     assert per[-1]["deposit_core_h"] / per[-1]["piles"] > per[0]["deposit_core_h"] / per[0]["piles"]
     # the default study's piles per job, one number per L: its jobs as the workflow plans them
-    proc = subprocess.run(
-        ["python", "-m", "pilesim.cost", "--configfile", str(REPO / "config" / "config.yaml")]
-        + ["--results", "results", "--benchmarks", "benchmarks"],
-        cwd=project,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert proc.returncode == 0, proc.stderr
-    default = json.loads(proc.stdout)
+    default = cost_prediction(project, "config.yaml")
     assert [p["chunks"] for p in default["per_length"]] == [1, 1, 2, 2, 1]
     assert default["jobs"] == 1 + 7 * (1 + 13)
 
