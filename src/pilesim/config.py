@@ -127,12 +127,16 @@ def pile_chunks(piles: int, chunk_size: int) -> list[list[int]]:
     return [list(range(k, min(k + chunk_size, piles))) for k in range(0, piles, chunk_size)]
 
 
-def piles_for(config: dict[str, Any], length: float) -> int:
-    table = config["piles"]
-    for key, value in table.items():
-        if float(key) == float(length):
+def _at_length(table: dict, length: float, key: str, hint: str = "") -> int:
+    """The entry of an L -> count mapping at L (keys spelt as numbers or as text)."""
+    for k, value in table.items():
+        if float(k) == float(length):
             return int(value)
-    raise ValueError(f"piles: no entry for L = {length:g}")
+    raise ValueError(f"{key}: no entry for L = {length:g}{hint}")
+
+
+def piles_for(config: dict[str, Any], length: float) -> int:
+    return _at_length(config["piles"], length, "piles")
 
 
 def chunk_size_for(config: dict[str, Any], length: float) -> int:
@@ -143,10 +147,7 @@ def chunk_size_for(config: dict[str, Any], length: float) -> int:
     size = config["chunk_size"]
     if not isinstance(size, dict):
         return int(size)
-    for key, value in size.items():
-        if float(key) == float(length):
-            return int(value)
-    raise ValueError(f"chunk_size: no entry for L = {length:g} (give one number, or one per L)")
+    return _at_length(size, length, "chunk_size", " (give one number, or one per L)")
 
 
 def length_chunks(config: dict[str, Any], length: float) -> list[list[int]]:

@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from .config import chunk_size_for, length_chunks, piles_for, width_grid
+from .config import chunk_size_for, pile_chunks, piles_for, width_grid
 from .io import read_tables
 
 
@@ -166,7 +166,7 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) ->
         n_piles = piles_for(config, length)
         widths = widths_at(config, cal, length)
         size = chunk_size_for(config, length)
-        chunks = len(length_chunks(config, length))
+        chunks = len(pile_chunks(n_piles, size))
         dep = n_piles * cal.deposit_per_pile(length) + chunks * cal.overhead
         dis_chunk = [size * cal.discharge_per_pile(length, w) + cal.overhead for w in widths]
         dis = chunks * sum(dis_chunk)
