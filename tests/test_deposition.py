@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from pilesim import Params
-from pilesim.deposition import DepositionProtocol, deposit, draw_layer, pile_rng
+from pilesim.deposition import DepositionProtocol, deposit, draw_layer, heap_count, pile_rng
 from pilesim.equilibrium import EquilibriumCriteria, equilibrium_figures, is_static
 from pilesim.pile import restore
+from pilesim.simulation import Simulation
 
 
 @pytest.fixture(scope="module")
@@ -23,6 +24,23 @@ def test_layer_is_half_the_floor_at_random_without_overlap():
     order = np.argsort(x)
     gaps = np.diff(x[order]) - 0.5 * (d[order][1:] + d[order][:-1])
     assert np.all(gaps >= 0)
+
+
+def test_the_heap_is_every_grain_not_in_exact_free_fall():
+    # free fall as the rain inserts it: no sideways speed, no spin, moving down. A grain at rest,
+    # one nudged sideways, one spun and one moving up have all touched something (or been set so)
+    sim = Simulation(
+        [[0.0, 5.0], [2.0, 1.0], [4.0, 2.5], [6.0, 0.5], [8.0, 3.0], [-3.0, 9.0]],
+        [1.0, 0.98, 1.02, 0.96, 1.04, 1.0],
+        params=Params(),
+        velocities=[[0.0, -1.0], [0.0, 0.0], [1e-9, -1.0], [0.0, -0.5], [0.0, 0.3], [0.0, -2.0]],
+        spins=[0.0, 0.0, 0.0, 1e-9, 0.0, 0.0],
+    )
+    count, top = sim.landed_figures()
+    assert count == heap_count(sim) == 4
+    assert top == 3.0 + 0.5 * 1.04  # the grain moving up is the highest of the heap
+    empty = Simulation(np.zeros((0, 2)), np.zeros(0), params=Params())
+    assert empty.landed_figures() == (0, -np.inf)
 
 
 def test_pile_is_static_by_all_four_criteria(pile25):

@@ -127,14 +127,9 @@ def draw_layer(
     return np.asarray(xs), np.asarray(ds)
 
 
-def _airborne(sim: Simulation) -> np.ndarray:
-    """Grains still in exact free fall: nothing ever pushed them sideways or spun them."""
-    v = sim.velocities
-    return (v[:, 0] == 0.0) & (sim.spins == 0.0) & (v[:, 1] < 0.0)
-
-
 def heap_count(sim: Simulation) -> int:
-    return int(np.count_nonzero(~_airborne(sim)))
+    """Grains of the heap: every grain not in exact free fall (nothing ever pushed it sideways or spun it)."""
+    return sim.landed_figures()[0]
 
 
 def deposit(
@@ -283,9 +278,8 @@ class _Pending:
 
 def _heap_top(sim: Simulation) -> float:
     """Top of the highest grain that is not in free fall (the floor's top if none)."""
-    landed = ~_airborne(sim)
-    top = sim.positions[:, 1] + 0.5 * sim.diameters
-    return float(np.max(top[landed])) if np.any(landed) else 0.05
+    count, top = sim.landed_figures()
+    return top if count else 0.05
 
 
 def _top_of_everything(sim: Simulation, pending: _Pending, g: float) -> float:

@@ -8,7 +8,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .core.figures import state_figures
+from .core.figures import landed_figures, state_figures
 from .core.floor import FLOOR_WINDOW, place_floor_springs
 from .core.forces import compute_forces
 from .core.integrate import advance
@@ -494,6 +494,11 @@ class Simulation:
     def state_figures(self) -> tuple[float, float, float]:
         """(largest net force on a grain, kinetic energy, total mass), in one compiled pass."""
         return state_figures(self.n, self._grains)
+
+    def landed_figures(self) -> tuple[int, float]:
+        """(count, top of the highest) of the grains not in exact free fall (top -inf if none)."""
+        count, top = landed_figures(self.n, self._grains)
+        return int(count), float(top)
 
     def floor_force(self) -> tuple[float, float]:
         """(Fx, Fy) exerted by the grains on the floor at the last force evaluation."""

@@ -22,3 +22,22 @@ def state_figures(n, grains):
         rotation += (m[i] * d[i] * d[i] / 8.0) * (om[i] * om[i])
         mass += m[i]
     return math.sqrt(f2), 0.5 * translation + 0.5 * rotation, mass
+
+
+@njit(cache=True, boundscheck=False, error_model="numpy")
+def landed_figures(n, grains):
+    """(count, top of the highest) of the grains 0..n-1 not in exact free fall; top -inf if none.
+
+    A grain is in free fall while nothing has pushed it sideways or spun it and it moves down
+    (vx = 0, spin = 0, vy < 0): the rain inserts grains in that state.  Called twice per slice
+    of the rain, where NumPy's masks and copies cost more than a small pile's steps.
+    """
+    vx, vy, om, y, d = grains.vx, grains.vy, grains.om, grains.y, grains.d
+    count = 0
+    top = -math.inf
+    for i in range(n):
+        if vx[i] == 0.0 and om[i] == 0.0 and vy[i] < 0.0:
+            continue
+        count += 1
+        top = max(top, y[i] + 0.5 * d[i])
+    return count, top
