@@ -36,6 +36,23 @@ def test_peak_fit_recovers_the_centre(model):
     assert full.centre == pytest.approx(4.6, abs=0.05) and 0.2 < full.chi2_per_dof < 2.5
 
 
+def test_the_bootstrap_fits_on_several_processes_give_the_same_centres_bit_for_bit():
+    # two curves of different lengths, one with replicates whose fit fails (flat: no peak)
+    rng = np.random.default_rng(3)
+    tasks = {}
+    for key, (centre, n_reps) in {25.0: (2.0, 13), 50.0: (3.2, 7)}.items():
+        w = np.arange(1.0, 7.01, 0.5)
+        reps = fits.gaussian(w, 0.1, centre, 0.6, 0.01) + rng.normal(0, 0.004, (n_reps, w.size))
+        reps[0] = 0.05  # flat: its fit has no peak inside, NaN
+        tasks[key] = (w, reps, np.full(w.size, 0.004))
+    one = fits.bootstrap_centres_in_parallel(tasks, workers=1)
+    two = fits.bootstrap_centres_in_parallel(tasks, workers=2)
+    for key, (w, reps, err) in tasks.items():
+        alone = fits.bootstrap_centres(w, reps, err)
+        assert np.isnan(alone[0]) and np.all(np.isfinite(alone[1:]))
+        assert one[key].tobytes() == two[key].tobytes() == alone.tobytes()
+
+
 def test_monotonic_data_has_no_peak_inside():
     w = np.arange(1.0, 7.01, 0.5)
     assert not fits.fit_peak(w, w * 0.01).ok

@@ -362,18 +362,26 @@ def peaks(
     confidence: float,
     out: str,
     out_reps: str,
+    workers: int = 1,
 ) -> None:
-    """w_c(L): the peak of sigma_h(w), with a bootstrap interval from the pile-resampled replicates."""
+    """w_c(L): the peak of sigma_h(w), with a bootstrap interval from the pile-resampled replicates.
+
+    The replicates' fits (nearly all of the work) run on ``workers`` processes; the result
+    does not depend on how many.
+    """
     h = read_table(height_table)
     reps = read_table(replicates_table)
     rows, rep_rows = [], []
+    curves = {}
     for length in sorted(h["L"].unique()):
         t = h[h["L"] == length].sort_values("w")
         w = t["w"].to_numpy()
         r = reps[reps["L"] == length].pivot(index="replicate", columns="w", values="sigma_h_over_L")[w].to_numpy()
-        c = fits.critical_width(
-            w, t["sigma_h_over_L"].to_numpy(), t["sigma_se"].to_numpy(), r, model, window, confidence
-        )
+        curves[length] = (w, t["sigma_h_over_L"].to_numpy(), t["sigma_se"].to_numpy(), r)
+    tasks = {length: (w, r, err) for length, (w, _, err, r) in curves.items()}
+    centres = fits.bootstrap_centres_in_parallel(tasks, model, window, workers)
+    for length, (w, sigma, err, r) in curves.items():
+        c = fits.critical_width(w, sigma, err, r, model, window, confidence, centres=centres[length])
         f = c.fit
         rows.append(
             {

@@ -62,6 +62,8 @@ rule statistics_peaks:
         "logs/statistics/peaks.log",
     benchmark:
         "benchmarks/statistics/peaks.tsv"
+    # the bootstrap's peak fits are independent: the rule takes up to 4 cores (at most --cores)
+    threads: 4
     params:
         model=STATS["peak"],
         window=STATS["peak_window"],

@@ -11,4 +11,5 @@ with pipeline.logged(snakemake.log[0]):
         p.confidence,
         snakemake.output.table,
         snakemake.output.replicates,
+        snakemake.threads,
     )

@@ -118,6 +118,30 @@ def bootstrap_centres(
     return out
 
 
+def bootstrap_centres_in_parallel(
+    tasks: dict, model: str = PEAK_MODEL, window: float | None = PEAK_WINDOW, workers: int = 1
+) -> dict:
+    """:func:`bootstrap_centres` of every ``key: (w, sigma_replicates, sigma_err)``, over ``workers`` processes.
+
+    Each replicate's fit depends on that replicate alone, so the centres are the same, bit for
+    bit, whatever the number of workers; the replicates of every key are split into chunks that
+    are all queued at once, so a large L does not leave the other workers idle.
+    """
+    if workers <= 1:
+        return {key: bootstrap_centres(w, reps, err, model, window) for key, (w, reps, err) in tasks.items()}
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = {
+            key: [
+                pool.submit(bootstrap_centres, w, chunk, err, model, window)
+                for chunk in np.array_split(reps, max(1, min(4 * workers, reps.shape[0])))
+            ]
+            for key, (w, reps, err) in tasks.items()
+        }
+        return {key: np.concatenate([f.result() for f in parts]) for key, parts in futures.items()}
+
+
 @dataclass
 class CriticalWidth:
     """w_c(L): the centre of the peak fitted to sigma_h(w), and the same fit on
@@ -147,11 +171,16 @@ def critical_width(
     model: str = PEAK_MODEL,
     window: float | None = PEAK_WINDOW,
     confidence: float = 0.95,
+    centres: np.ndarray | None = None,
 ) -> CriticalWidth:
-    """The peak fit of sigma(w) with its bootstrap interval (``sigma_replicates``: [replicate, width])."""
+    """The peak fit of sigma(w) with its bootstrap interval (``sigma_replicates``: [replicate, width]).
+
+    ``centres``: the replicates' fitted centres, if already computed (:func:`bootstrap_centres`).
+    """
     w = np.asarray(w, float)
     f = fit_peak(w, sigma, sigma_err, model, window)
-    centres = bootstrap_centres(w, sigma_replicates, sigma_err, model, window)
+    if centres is None:
+        centres = bootstrap_centres(w, sigma_replicates, sigma_err, model, window)
     good = centres[np.isfinite(centres)]
     alpha = 0.5 * (1 - confidence)
     lo, hi = np.quantile(good, [alpha, 1 - alpha]) if good.size >= 20 else (np.nan, np.nan)
