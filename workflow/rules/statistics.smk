@@ -62,7 +62,8 @@ rule statistics_peaks:
         "logs/statistics/peaks.log",
     benchmark:
         "benchmarks/statistics/peaks.tsv"
-    # the bootstrap's peak fits are independent: the rule takes up to 4 cores (at most --cores)
+    # the bootstrap's peak fits are independent: up to 4 cores, capped by --cores (a local rule:
+    # on a cluster it runs beside Snakemake itself, capped by --local-cores)
     threads: 4
     params:
         model=STATS["peak"],
