@@ -1,11 +1,13 @@
 """The verification tables check what they claim (small sizes; the workflow runs them in full)."""
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from pilesim import Floor, Params
 from pilesim import verification as v
 from pilesim.io import fixture_path, read_pile
+from pilesim.verification.dt_observables import holm_rejections, verdict
 
 
 def test_every_extreme_case_meets_its_expectation():
@@ -222,3 +224,45 @@ def test_the_defaults_are_compared_with_every_stage_at_the_finest_step():
     assert list(v["setting"]) == ["reference", "defaults"] and v["differ"].iloc[0] == 0
     # the finest step costs more per discharge than the defaults
     assert v["cpu_s_per_discharge"].iloc[0] > v["cpu_s_per_discharge"].iloc[1]
+
+
+def test_holm_rejects_in_step_down_order():
+    # m = 4: 0.001 <= 0.05/4 and 0.01 <= 0.05/3 are rejected; 0.03 > 0.05/2 stops the procedure
+    assert holm_rejections(np.array([0.5, 0.03, 0.001, 0.01])) == 2
+    assert holm_rejections(np.array([0.2, 0.3])) == 0
+    assert holm_rejections(np.array([1e-6, 1e-6])) == 2
+    assert holm_rejections(np.array([])) == 0
+
+
+def _step_rows(zs, dt_safety=0.32):
+    return pd.DataFrame(
+        {
+            "dt_safety": dt_safety,
+            "dt": 1e-3,
+            "L": 25.0,
+            "cpu_s_per_discharge": 0.1,
+            "unstable": "",
+            "observable": "mean_h_over_L",
+            "w": np.arange(len(zs), dtype=float),
+            "z": zs,
+            "ks_p": np.nan,
+            "indistinguishable": np.abs(zs) < 1.959964,
+        }
+    )
+
+
+def test_a_step_is_consistent_with_its_reference_only_within_chance_and_family_wise():
+    calm = np.zeros(40)
+    two_flags = calm.copy()
+    two_flags[[3, 17]] = 2.2  # what an exact copy of the reference shows by chance
+    one_far = calm.copy()
+    one_far[5] = 4.0  # p = 6e-5 < 0.05/40: a real difference
+    many = calm.copy()
+    many[:8] = 2.2  # eight of 40 flagged: more than chance's 95 % bound of four
+    rows = [_step_rows(z, s) for z, s in ((two_flags, 0.08), (one_far, 0.16), (many, 0.24))]
+    v_ = verdict(pd.concat(rows, ignore_index=True)).set_index("dt_safety")
+    assert v_.loc[0.08, "differ"] == 2 and v_.loc[0.08, "differ_by_chance_95"] == 4
+    assert v_.loc[0.08, "differ_familywise_95"] == 0 and v_.loc[0.08, "consistent"]
+    assert v_.loc[0.16, "differ_familywise_95"] == 1 and not v_.loc[0.16, "consistent"]
+    assert v_.loc[0.24, "differ"] == 8 and v_.loc[0.24, "differ_familywise_95"] == 0
+    assert not v_.loc[0.24, "consistent"]

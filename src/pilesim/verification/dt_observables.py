@@ -253,10 +253,40 @@ def _unstable_row(base: dict, ns, per_discharge: float) -> dict:
     }
 
 
+def _p_values(compared: pd.DataFrame) -> np.ndarray:
+    """Each comparison's two-sided p: the KS test's where there is one, else from z (an undefined
+    z, e.g. a peak fitted at one step only, is a difference: p = 0)."""
+    from scipy.stats import norm
+
+    z = compared["z"].to_numpy(dtype=float)
+    ks = compared["ks_p"].to_numpy(dtype=float)
+    from_z = np.where(np.isfinite(z), 2.0 * norm.sf(np.abs(np.nan_to_num(z, nan=0.0))), 0.0)
+    return np.where(np.isfinite(ks), ks, from_z)
+
+
+def holm_rejections(p: np.ndarray, alpha: float = 0.05) -> int:
+    """How many of the p-values Holm's step-down procedure rejects at family-wise level ``alpha``:
+    the k-th smallest (k = 0, 1, ...) is rejected while it is at most alpha / (m - k)."""
+    ordered = np.sort(np.asarray(p, dtype=float))
+    m = ordered.size
+    for k, value in enumerate(ordered):
+        if value > alpha / (m - k):
+            return k
+    return m
+
+
 def verdict(table: pd.DataFrame, cpu: str = "cpu_s_per_discharge", by: str = "dt_safety") -> pd.DataFrame:
     """Per step (or per ``by``: the defaults study's ``setting``): observables compared, how many
-    differ at 95 %, how many would by chance (5 % of them, and the 95 % upper bound of that count),
-    whether any run was unstable, CPU per discharge."""
+    differ at 95 % each, how many would by chance (5 % of them, and the 95 % upper bound of that
+    count), how many differ at family-wise 95 % (Holm over the step's observables), whether any
+    run was unstable, CPU per discharge; and ``consistent``: stable, no more single differences
+    than chance gives, none family-wise.
+
+    Why both counts: with some 40 observables per L, an exact copy of the reference flags about
+    two of them at 95 % each, so "no single flag" fails a fair sample about as often as not (the
+    0.24 step of the discharges, clean on two samples, flags three of 120 on a third). The
+    family-wise test keeps the chance of a false flag of the whole step at 5 %; the count keeps
+    many small shifts from passing unseen."""
     from scipy.stats import binom
 
     out = []
@@ -264,14 +294,19 @@ def verdict(table: pd.DataFrame, cpu: str = "cpu_s_per_discharge", by: str = "dt
         compared = g[g["observable"] != "stable"]
         n = len(compared)
         differ = int((~compared["indistinguishable"]).sum())
+        chance = int(binom.ppf(0.95, n, 0.05)) if n else 0
+        familywise = holm_rejections(_p_values(compared)) if n else 0
+        unstable = bool((g["unstable"] != "").any())
         out.append(
             {
                 by: s,
                 **({"dt": float(g["dt"].iloc[0])} if "dt" in g else {}),
                 "observables": n,
                 "differ": differ,
-                "differ_by_chance_95": int(binom.ppf(0.95, n, 0.05)) if n else 0,
-                "unstable": bool((g["unstable"] != "").any()),
+                "differ_by_chance_95": chance,
+                "differ_familywise_95": familywise,
+                "unstable": unstable,
+                "consistent": bool(not unstable and n > 0 and differ <= chance and familywise == 0),
                 cpu: float(compared.groupby("L")[cpu].first().mean()) if n else np.nan,
             }
         )
