@@ -216,9 +216,9 @@ def test_the_defaults_are_compared_with_every_stage_at_the_finest_step():
     t = defaults_dt_observables({10.0: 4}, [1.0, 2.0, 3.0], seed=2, replicates=50)
     ref, dflt = t[t["setting"] == "reference"], t[t["setting"] == "defaults"]
     assert ref["indistinguishable"].all() and set(ref["rain_dt_safety"]) == {0.04}
-    # each stage at its own default step: the rain 0.12, the relaxation and the discharges 0.24
+    # each stage at its own default step: the rain 0.12, the relaxation 0.24, the discharges 0.32
     assert set(dflt["rain_dt_safety"]) == {0.12} and set(dflt["relax_dt_safety"]) == {0.24}
-    assert set(dflt["discharge_dt_safety"]) == {0.24}
+    assert set(dflt["discharge_dt_safety"]) == {0.32}
     assert set(dflt["observable"]) == set(ref["observable"])
     v = verdict(t, by="setting")
     assert list(v["setting"]) == ["reference", "defaults"] and v["differ"].iloc[0] == 0

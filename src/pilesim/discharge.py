@@ -58,10 +58,12 @@ class DischargeProtocol:
     #: Params in use, i.e. the bank's). The bank's rain sets the piles' structure (the spread of
     #: their heights moves with its step: results/verification/dt_observables.csv); a discharge
     #: only needs its own observables right. One bank discharged at 0.04 ... 0.32 (32/32/6 piles
-    #: at L = 25/50/75, results/verification/dt_discharge.csv; a second sample with seed 1 too):
-    #: 0.24 is the largest step at which no observable differs from the 0.04 reference at 95 %
-    #: (paired) in both samples (0.32 fails in one), 2.7x cheaper than 0.08
-    dt_safety: float | None = 0.24
+    #: at L = 25/50/75, results/verification/dt_discharge.csv), and two more samples (seed 1:
+    #: 32/32/8; seed 7: 32/48/12): 0.32 is the largest step measured, and in all three it is
+    #: consistent with the 0.04 reference (paired; no more single 95 % flags than chance gives,
+    #: none at family-wise 95 %), 3.6x cheaper than 0.08. Above it the margin is thin: at 0.48
+    #: 5 of 32 discharges at L = 100 and 125 never came to rest; at 0.40 all did
+    dt_safety: float | None = 0.32
 
     def __post_init__(self) -> None:
         if self.stop not in ("static", "answer"):
