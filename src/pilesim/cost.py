@@ -69,8 +69,16 @@ class Calibration:
         self.banks = read_tables(banks)
         self.deposit_times = read_tables(deposit_times)
         self.discharges = read_tables(discharge_times)  # one row per discharge: L, w, pile_id, steps, wall_s
-        per_l = self.deposit_times.groupby("L")["wall_s"].mean()
-        self.deposit_per_pile, self.deposit_exponent = _power_law(per_l.index, per_l)
+        # a pile's deposition: its work (grain-steps, the same on every machine) as a power law in L,
+        # times one cost per grain-step pooled over every pile. A law fitted to the wall times
+        # themselves took the host's noise into its exponent: with two small sizes on a noisy day
+        # it once came out falling with L
+        work = self.deposit_times.groupby("L")["grain_steps"].mean()
+        work_per_pile, self.deposit_exponent = _power_law(work.index, work)
+        per_grain_step = float(self.deposit_times["wall_s"].sum()) / max(
+            float(self.deposit_times["grain_steps"].sum()), 1.0
+        )
+        self.deposit_per_pile = lambda length: per_grain_step * work_per_pile(length)
         n_per_l = self.banks.groupby("L")["N"].mean()
         self.grains, self.grains_exponent = _power_law(n_per_l.index, n_per_l)
         self.discharge_fits = {}
