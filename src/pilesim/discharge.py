@@ -61,7 +61,7 @@ class DischargeProtocol:
     #: at L = 25/50/75, results/verification/dt_discharge.csv), and two more samples (seed 1:
     #: 32/32/8; seed 7: 32/48/12): 0.32 is the largest step measured, and in all three it is
     #: consistent with the 0.04 reference (paired; no more single 95 % flags than chance gives,
-    #: none at family-wise 95 %), 3.6x cheaper than 0.08. Above it the margin is thin: at 0.48
+    #: none at family-wise 95 %), 3.4-3.5x cheaper than 0.08. Above it the margin is thin: at 0.48
     #: 5 of 32 discharges at L = 100 and 125 never came to rest; at 0.40 all did
     dt_safety: float | None = 0.32
 
