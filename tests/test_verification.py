@@ -178,13 +178,16 @@ def test_a_rain_stop_study_pairs_each_window_with_the_longest():
     summary = rain_stop_summary(t)
     assert list(summary["L"]) == [10.0, "all", 10.0, "all"]
     assert summary["differ"].iloc[0] == 0 and summary["observables"].iloc[0] == len(ref)
+    # the reference window against itself: every p is 1, so nothing family-wise, and consistent
+    assert summary["differ_familywise_95"].iloc[0] == 0 and summary["consistent"].iloc[0]
+    assert (summary["differ_by_chance_95"] >= 0).all()
 
 
 def test_a_window_that_changes_no_pile_changes_no_observable():
     # a tolerance every heap count meets: both windows stop the rain at the minimum, the same
     # piles, so every paired difference is exactly zero and nothing may be flagged
     from pilesim.deposition import DepositionProtocol
-    from pilesim.verification.rain_stop import rain_stop_observables
+    from pilesim.verification.rain_stop import rain_stop_observables, rain_stop_summary
 
     at_once = DepositionProtocol(min_layers=25, stationary_tolerance=10.0)
     t = rain_stop_observables({10.0: 4}, [1.0, 3.0], (10, 5), seed=2, replicates=50, deposition=at_once)
@@ -193,6 +196,8 @@ def test_a_window_that_changes_no_pile_changes_no_observable():
     assert short["indistinguishable"].all()
     assert (short["value"].fillna(-1.0) == short["reference"].fillna(-1.0)).all()
     assert (short.dropna(subset=["identical_s"])["identical_s"] == 1.0).all()
+    summary = rain_stop_summary(t)
+    assert summary["consistent"].all() and (summary["differ_familywise_95"] == 0).all()
 
 
 def test_a_refined_grid_finds_the_fine_grids_peak_with_fewer_discharges():

@@ -287,30 +287,42 @@ def verdict(table: pd.DataFrame, cpu: str = "cpu_s_per_discharge", by: str = "dt
     0.24 step of the discharges, clean on two samples, flags three of 120 on a third). The
     family-wise test keeps the chance of a false flag of the whole step at 5 %; the count keeps
     many small shifts from passing unseen."""
-    from scipy.stats import binom
-
     out = []
     for s, g in table.groupby(by, sort=by == "dt_safety"):
         compared = g[g["observable"] != "stable"]
-        n = len(compared)
-        differ = int((~compared["indistinguishable"]).sum())
-        chance = int(binom.ppf(0.95, n, 0.05)) if n else 0
-        familywise = holm_rejections(_p_values(compared)) if n else 0
         unstable = bool((g["unstable"] != "").any())
+        counts = difference_counts(compared)
         out.append(
             {
                 by: s,
                 **({"dt": float(g["dt"].iloc[0])} if "dt" in g else {}),
-                "observables": n,
-                "differ": differ,
-                "differ_by_chance_95": chance,
-                "differ_familywise_95": familywise,
+                **counts,
                 "unstable": unstable,
-                "consistent": bool(not unstable and n > 0 and differ <= chance and familywise == 0),
-                cpu: float(compared.groupby("L")[cpu].first().mean()) if n else np.nan,
+                "consistent": bool(not unstable and counts["consistent"]),
+                cpu: float(compared.groupby("L")[cpu].first().mean()) if len(compared) else np.nan,
             }
         )
     return pd.DataFrame(out)
+
+
+def difference_counts(compared: pd.DataFrame) -> dict:
+    """The counts behind a verdict, for rows of observables compared with their reference (``z``,
+    ``ks_p``, ``indistinguishable``): how many, how many differ at 95 % each, chance's 95 % bound
+    of that count, how many differ at family-wise 95 % (Holm); ``consistent`` when some were
+    compared, no more differ than chance's bound and none family-wise."""
+    from scipy.stats import binom
+
+    n = len(compared)
+    differ = int((~compared["indistinguishable"].astype(bool)).sum())
+    chance = int(binom.ppf(0.95, n, 0.05)) if n else 0
+    familywise = holm_rejections(_p_values(compared)) if n else 0
+    return {
+        "observables": n,
+        "differ": differ,
+        "differ_by_chance_95": chance,
+        "differ_familywise_95": familywise,
+        "consistent": bool(n > 0 and differ <= chance and familywise == 0),
+    }
 
 
 def _paired_z(

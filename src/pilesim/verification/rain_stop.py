@@ -23,7 +23,13 @@ from ..analysis import fits, statistics
 from ..deposition import DepositionProtocol, deposit
 from ..discharge import DischargeProtocol, centre_height
 from ..params import Params
-from .dt_observables import _discharge_bank, _paired_bank_rows, _paired_discharge_rows, _paired_statistics
+from .dt_observables import (
+    _discharge_bank,
+    _paired_bank_rows,
+    _paired_discharge_rows,
+    _paired_statistics,
+    difference_counts,
+)
 
 #: the bank's own observables are named apart from the discharges' <h>/L and sigma_h/L at each w
 _BANK_NAMES = {"mean_h_over_L": "bank_mean_h_over_L", "sigma_h_over_L": "bank_sigma_h_over_L"}
@@ -88,17 +94,15 @@ def rain_stop_observables(
 
 
 def rain_stop_summary(table: pd.DataFrame) -> pd.DataFrame:
-    """Per window and L: observables compared, how many differ at 95 %, the layers rained, the CPU
-    per pile; and per window over every L (L = "all")."""
-    from scipy.stats import binom
-
+    """Per window and L: the counts of a time step's verdict (observables compared, how many differ
+    at 95 % each and by chance, how many family-wise, consistent), the layers rained, the CPU per
+    pile; and per window over every L (L = "all")."""
     out = []
     for (v, length), g in table.groupby(["stationary_window", "L"]):
         out.append(_summary_row(v, length, g))
     for v, g in table.groupby("stationary_window"):
         out.append(_summary_row(v, "all", g))
     summary = pd.DataFrame(out).sort_values(["stationary_window", "L"], ascending=[False, True], key=_order)
-    summary["differ_by_chance_95"] = [int(binom.ppf(0.95, n, 0.05)) for n in summary["observables"]]
     return summary.reset_index(drop=True)
 
 
@@ -111,8 +115,7 @@ def _summary_row(v, length, g: pd.DataFrame) -> dict:
     return {
         "stationary_window": int(v),
         "L": length,
-        "observables": len(g),
-        "differ": int((~g["indistinguishable"].astype(bool)).sum()),
+        **difference_counts(g),
         "layers": float(per_l["layers"].mean()),
         "cpu_s_per_pile": float(per_l["cpu_s_per_pile"].mean()),
     }
