@@ -207,12 +207,15 @@ def test_a_refined_grid_finds_the_fine_grids_peak_with_fewer_discharges():
         "uniform_0.5": {"min": 1.0, "max": 4.0, "step": 0.5},
         "refined": {"min": 1.0, "max": 4.0, "step": 1.0, "refine": {"step": 0.5, "half_width": 1.0}},
     }
-    t = refinement_study({15.0: 6}, grids, seed=3, replicates=50).set_index("grid")
+    # L = 25: its sigma_h has a peak inside 1 ... 4 (w_c near 2). At L = 15 sigma_h can be a plain
+    # step, the bank's own spread on the clogged side, with no peak for either grid to find
+    t = refinement_study({25.0: 8}, grids, seed=3, replicates=50).set_index("grid")
     fine, refined = t.loc["uniform_0.5"], t.loc["refined"]
+    assert np.isfinite(fine["w_c"]), fine["flag"]
     assert refined["widths"] < fine["widths"] and refined["cpu_s_per_pile"] < fine["cpu_s_per_pile"]
     # the refined widths are a subset of the fine grid: the same discharges, the same peak
     assert fine["w_c_lo"] <= refined["w_c"] <= fine["w_c_hi"]
-    assert "| 15 | refined |" in refinement_markdown(t.reset_index())
+    assert "| 25 | refined |" in refinement_markdown(t.reset_index())
 
 
 def test_the_defaults_are_compared_with_every_stage_at_the_finest_step():
