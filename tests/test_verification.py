@@ -162,6 +162,22 @@ def test_a_rain_step_study_compares_independent_rains():
     assert len(verdict(t, "cpu_s_per_pile")) == 2
 
 
+def test_a_relaxation_step_study_discharges_its_banks_at_every_width():
+    # N and h of a bank can agree while its packing clogs differently, so the discharges are compared too
+    from pilesim.verification.dt_observables import relaxation_dt_observables, verdict
+
+    widths = [1.0, 2.0, 3.0]
+    t = relaxation_dt_observables({10.0: 4}, (0.08, 0.16), seed=2, replicates=50, widths=widths)
+    bank = {"N", "F(N)", "bank_mean_h_over_L", "bank_sigma_h_over_L"}
+    assert bank | {"mean_h_over_L", "sigma_h_over_L", "F(s)", "w_c"} == set(t["observable"])
+    assert set(t[t["observable"] == "F(s)"]["w"]) == set(widths)
+    ref = t[t["dt_safety"] == 0.08]
+    assert ref["indistinguishable"].all() and (ref["z"].fillna(0.0) == 0.0).all()
+    assert (t["cpu_s_per_discharge"] > 0).all() and (t["cpu_s_per_pile"] > 0).all()
+    v = verdict(t, "cpu_s_per_pile").set_index("dt_safety")
+    assert v.loc[0.08, "consistent"] and v.loc[0.16, "observables"] == len(ref)
+
+
 def test_a_rain_stop_study_pairs_each_window_with_the_longest():
     from pilesim.deposition import DepositionProtocol
     from pilesim.verification.rain_stop import rain_stop_observables, rain_stop_summary

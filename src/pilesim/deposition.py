@@ -46,13 +46,17 @@ class DepositionProtocol:
     and a second sample with seed 1): at L = 25 and 50 (32 piles) N, <h>/L and sigma_h/L of the
     bank agree with the 0.04 reference at every step; the few piles of L = 75 flag one height
     observable at every step, 0.08 included (a fluctuation of the reference), and N too at 0.32.
-    Hence 0.24, as for the discharges: 1.6x cheaper piles.
+    Hence 0.24: 1.6x cheaper piles than at 0.08. Not 0.32, though the bank study passes it: with
+    the rain at 0.16 the pair moved w_c(50) by z = +5.2 against every stage at 0.04 (seed 2010,
+    32 piles), and the relaxation at 0.32 alone by z = +2.8 (docs/performance.md): a bank whose
+    N and h agree can clog differently, so the study now discharges its banks as well.
     ``rain_dt_safety``: the rain's own step, likewise (None: ``Params.dt_safety``). Its study rains
     independent piles at 0.04 ... 0.32, each relaxed at 0.24 (results/verification/dt_rain.csv; 32,
     32 and 6 piles at L = 25, 50, 75): N, <h>/L and sigma_h/L agree with the 0.04 reference at 0.08
     and 0.12; at 0.16 N at L = 75 is flagged (z = -2.8; the reference's 582 against 547-560 at every
     coarser step), at 0.24 three observables. Hence 0.12, the largest step with every observable
-    clean at it and below: 12-17 % cheaper piles than at 0.08.
+    clean at it and below: 12-17 % cheaper piles than at 0.08 (0.16 with the relaxation at 0.32
+    was tried and failed; see ``relax_dt_safety``).
     """
 
     grains_per_layer: int | None = None

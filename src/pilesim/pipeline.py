@@ -660,7 +660,8 @@ def verification_dt_stage_length(
     out: str,
 ) -> None:
     """One stage's own time step at one L: "discharge" (one bank, its discharges at every step) or
-    "relaxation" (one rain, relaxed at every step) or "rain" (independent rains, each relaxed at its default)."""
+    "relaxation" (one rain, relaxed at every step) or "rain" (independent rains, each relaxed at its
+    default); the banks of the last two are discharged at every width, at the discharges' default step."""
     from .verification.dt_observables import (
         discharge_dt_observables,
         rain_dt_observables,
@@ -679,9 +680,17 @@ def verification_dt_stage_length(
             bank_params=make_params(physics),
         )
     else:
+        # every bank is discharged at every width too: a bank's N and h can agree while it clogs differently
         study = relaxation_dt_observables if stage == "relaxation" else rain_dt_observables
         table = study(
-            lengths, dt_safeties, int(seed), int(replicates), make_params(physics), make_deposition(deposition)
+            lengths,
+            dt_safeties,
+            int(seed),
+            int(replicates),
+            make_params(physics),
+            make_deposition(deposition),
+            widths,
+            make_discharge(protocol),
         )
     _verification_table(f"dt_{stage} L={length:g}", table, out)
 

@@ -24,15 +24,13 @@ from ..deposition import DepositionProtocol, deposit
 from ..discharge import DischargeProtocol, centre_height
 from ..params import Params
 from .dt_observables import (
+    BANK_NAMES,
     _discharge_bank,
     _paired_bank_rows,
     _paired_discharge_rows,
     _paired_statistics,
     difference_counts,
 )
-
-#: the bank's own observables are named apart from the discharges' <h>/L and sigma_h/L at each w
-_BANK_NAMES = {"mean_h_over_L": "bank_mean_h_over_L", "sigma_h_over_L": "bank_sigma_h_over_L"}
 
 
 def rain_stop_observables(
@@ -86,7 +84,7 @@ def rain_stop_observables(
             }
             bank_rows = _paired_bank_rows(base, ns, hs, ref_n, ref_h, picks, v == reference)
             for r in bank_rows:
-                r["observable"] = _BANK_NAMES.get(r["observable"], r["observable"])
+                r["observable"] = BANK_NAMES.get(r["observable"], r["observable"])
                 r["w"] = np.nan
             rows += bank_rows
             rows += _paired_discharge_rows(base, stats[v], stats[reference], d, ref_d, v == reference)
