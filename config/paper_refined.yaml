@@ -2,7 +2,7 @@
 # every pile is discharged on the 0.5 grid, then at the widths of the 0.25 grid within 1.0 of each
 # L's coarse sigma_h maximum (four per L).
 #     snakemake --workflow-profile profiles/slurm --configfile config/paper_refined.yaml --jobs 256
-# About 100 core-hours (config/paper.yaml: about 142) on a quiet 2-core AMD EPYC (README, "Paper scale").
+# 95 core-hours (config/paper.yaml: 135), calibrated on a quiet-day default run of the 2-core AMD EPYC (README, "Paper scale").
 # What it gives up: Figs 2-4 have points every 0.5 away from each peak, not every 0.2. What it keeps
 # (results/verification/refinement.md, the same discharges for every grid): for 0.57x the discharge
 # CPU of the 0.2 grid, the w_c interval is 0.29 against its 0.26 at L = 50 (32 piles) and 0.22
