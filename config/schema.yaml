@@ -139,6 +139,9 @@ properties:
       dt_piles: {type: array, items: {type: integer, minimum: 2}}
       pile_count_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
       pile_count_piles: {type: array, items: {type: integer, minimum: 2}}
+      scatter_length: {type: number, exclusiveMinimum: 0, description: L of the study of w_c's bootstrap error}
+      scatter_piles: {type: integer, minimum: 2, description: piles of each of its banks}
+      scatter_seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 2, uniqueItems: true, description: one independent bank per seed}
       refine_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
       refine_piles: {type: array, items: {type: integer, minimum: 2}}
       refine_grids:

@@ -290,3 +290,22 @@ def test_a_step_is_consistent_with_its_reference_only_within_chance_and_family_w
     assert v_.loc[0.16, "differ_familywise_95"] == 1 and not v_.loc[0.16, "consistent"]
     assert v_.loc[0.24, "differ"] == 8 and v_.loc[0.24, "differ_familywise_95"] == 0
     assert not v_.loc[0.24, "consistent"]
+
+
+def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors():
+    from pilesim.verification.critical_width_scatter import critical_width_of_bank, scatter_summary
+
+    # by hand: two banks 0.2 apart, each with se 0.1: sd = 0.1414, chi^2/dof = (1 + 1) / 1 = 2
+    banks = pd.DataFrame(
+        {"L": [50.0, 50.0, 50.0], "w_c": [3.0, 3.2, np.nan], "se": [0.1, 0.1, np.nan], "seed": [1, 2, 3]}
+    )
+    s = scatter_summary(banks).iloc[0]
+    assert s["banks"] == 3 and s["banks_with_w_c"] == 2
+    assert s["mean_w_c"] == pytest.approx(3.1) and s["sd_w_c"] == pytest.approx(0.2 / np.sqrt(2))
+    assert s["chi2_per_dof"] == pytest.approx(2.0) and s["sd_over_median_se"] == pytest.approx(np.sqrt(2))
+    # banks that agree exactly have no scatter, whatever their errors
+    same = scatter_summary(banks.assign(w_c=[3.0, 3.0, 3.0], se=[0.1, 0.2, 0.3])).iloc[0]
+    assert same["chi2_per_dof"] == 0.0 and same["p"] == pytest.approx(1.0)
+    # one bank of the study: its w_c (L = 25 has a sigma_h peak inside the grid) and its interval
+    row = critical_width_of_bank(25.0, 8, 3, [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0], replicates=50)
+    assert row["flag"] == "" and row["lo"] <= row["w_c"] <= row["hi"] and row["se"] > 0

@@ -225,9 +225,15 @@ def test_verification_target_writes_its_tables_and_figures(project):
     rain = pd.read_csv(out / "rain_stop_summary.csv")
     assert set(rain["stationary_window"]) == {10, 5} and (rain["observables"] > 0).all()
     # each stage's own step: the finest is the reference, every step has its verdict
-    for stage in ("discharge", "relaxation"):
+    for stage in ("discharge", "relaxation", "rain"):
         v = pd.read_csv(out / f"dt_{stage}_verdict.csv")
         assert list(v["dt_safety"]) == [0.04, 0.16] and (v["observables"] > 0).all()
+    # the banks of the rain and relaxation studies are discharged: their figures' observables too
+    for stage in ("relaxation", "rain"):
+        assert {"bank_mean_h_over_L", "F(s)", "w_c"} <= set(pd.read_csv(out / f"dt_{stage}.csv")["observable"])
+    # w_c's bootstrap error against the scatter of independent banks: one bank per seed
+    scatter = pd.read_csv(out / "critical_width_scatter_summary.csv")
+    assert list(scatter["banks"]) == [2] and list(scatter["L"]) == [15.0]
     stop = pd.read_csv(out / "stop_rule.csv")
     assert len(stop) == 6 and set(stop["w"]) == {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}
     assert (stop["steps_early"] <= stop["steps_strict"]).all()

@@ -502,6 +502,45 @@ def verification_work_precision(out: str) -> None:
     _verification_table("work_precision", work_precision(), out)
 
 
+def verification_critical_width_of_bank(
+    length: float,
+    piles: int,
+    seed: int,
+    widths: Sequence[float],
+    replicates: int,
+    physics: dict,
+    deposition: dict,
+    protocol: dict,
+    statistics: dict,
+    out: str,
+) -> None:
+    """One independent bank's w_c with its bootstrap error (the scatter study)."""
+    from .verification.critical_width_scatter import critical_width_of_bank
+
+    row = critical_width_of_bank(
+        float(length),
+        int(piles),
+        int(seed),
+        widths,
+        int(replicates),
+        make_params(physics),
+        make_deposition(deposition),
+        make_discharge(protocol),
+        statistics["peak"],
+        statistics["peak_window"],
+    )
+    _verification_table(f"critical_width_scatter L={length:g} seed={seed}", pd.DataFrame([row]), out)
+
+
+def verification_critical_width_scatter(tables: Sequence[str], out: str, summary_out: str) -> None:
+    """The banks of the scatter study together, and their scatter against their bootstrap errors."""
+    from .verification.critical_width_scatter import scatter_summary
+
+    banks = pd.concat([pd.read_csv(t) for t in tables], ignore_index=True)
+    _verification_table("critical_width_scatter", banks, out)
+    _verification_table("critical_width_scatter_summary", scatter_summary(banks), summary_out)
+
+
 def verification_statistical_accuracy(length: float, piles: int, widths: Sequence[float], seed: int, out: str) -> None:
     from .verification import statistical_accuracy
 

@@ -331,6 +331,54 @@ rule verification_pile_count:
         "../scripts/verification_pile_count.py"
 
 
+# Is w_c's bootstrap error the error it claims? Independent banks against their own errors.
+rule verification_critical_width_of_bank:
+    input:
+        kernels=KERNELS,
+    output:
+        "results/verification/critical_width_scatter/seed{seed}.csv",
+    log:
+        "logs/verification/critical_width_scatter_seed{seed}.log",
+    benchmark:
+        "benchmarks/verification/critical_width_scatter_seed{seed}.tsv"
+    wildcard_constraints:
+        seed=r"\d+",
+    params:
+        length=VERIFY["scatter_length"],
+        piles=VERIFY["scatter_piles"],
+        seed=lambda wc: int(wc.seed),
+        widths=[float(w) for w in WIDTHS],
+        replicates=STATS["bootstrap"],
+        physics=PHYSICS,
+        deposition=DEPOSITION,
+        protocol=DISCHARGE,
+        statistics=STATS,
+    script:
+        "../scripts/verification_critical_width_of_bank.py"
+
+
+rule verification_critical_width_scatter:
+    input:
+        expand(
+            "results/verification/critical_width_scatter/seed{seed}.csv",
+            seed=VERIFY["scatter_seeds"],
+        ),
+    output:
+        table=report(
+            "results/verification/critical_width_scatter.csv", category="Verification"
+        ),
+        summary=report(
+            "results/verification/critical_width_scatter_summary.csv",
+            category="Verification",
+        ),
+    log:
+        "logs/verification/critical_width_scatter.log",
+    benchmark:
+        "benchmarks/verification/critical_width_scatter.tsv"
+    script:
+        "../scripts/verification_critical_width_scatter.py"
+
+
 # What a refined width grid buys: uniform grids against refined ones on the same discharges.
 rule verification_refinement_length:
     input:
@@ -380,6 +428,7 @@ rule verification:
         rules.verification_stop_rule.output,
         rules.verification_dt_observables.output,
         rules.verification_rain_stop.output,
+        rules.verification_critical_width_scatter.output,
         expand(
             "results/verification/dt_{stage}_verdict.csv",
             stage=["discharge", "relaxation", "rain"],

@@ -1,0 +1,87 @@
+"""Is the bootstrap error of w_c(L) the error it claims? Independent banks against their own errors.
+
+Every w_c(L) carries a bootstrap interval over its piles, and every comparison of the time-step
+studies divides a difference of w_c by that error. One bank per seed (``piles`` at one L, each
+discharged at every width, the defaults of the study) gives independent estimates of the same
+w_c(L): if each bootstrap error is right, their scatter matches it, chi^2/dof = sum((w_c - mean)^2
+/ se^2) / (banks - 1) is near 1 and the standard deviation of the w_c over the banks is near the
+typical se. A ratio above one says by how much a z built on the bootstrap error overstates a
+difference.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from ..analysis import fits, statistics
+from ..deposition import DepositionProtocol, deposit
+from ..discharge import DischargeProtocol
+from ..params import Params
+from .dt_observables import _discharge_bank
+
+
+def critical_width_of_bank(
+    length: float,
+    piles: int,
+    seed: int,
+    widths,
+    replicates: int = 200,
+    params: Params | None = None,
+    deposition: DepositionProtocol | None = None,
+    protocol: DischargeProtocol | None = None,
+    model: str = fits.PEAK_MODEL,
+    window: float | None = fits.PEAK_WINDOW,
+) -> dict:
+    """One bank of ``piles`` at L from ``seed``, discharged at every width: its w_c with the bootstrap
+    error and interval the statistics stage gives it (NaN w_c where the fit is no w_c)."""
+    bank = [deposit(float(length), int(seed), params, deposition, pile_id=k) for k in range(int(piles))]
+    d, _, error = _discharge_bank(bank, widths, None, protocol or DischargeProtocol())
+    if error:
+        raise RuntimeError(f"critical width scatter L={length:g} seed={seed}: {error}")
+    table, reps = statistics.height_statistics(d, replicates, 0.95, int(seed))
+    t = table.sort_values("w")
+    c = fits.critical_width(t["w"], t["sigma_h_over_L"], t["sigma_se"], reps[float(length)], model, window)
+    ok = c.ok
+    return {
+        "L": float(length),
+        "seed": int(seed),
+        "piles": int(piles),
+        "w_c": c.fit.centre if ok else np.nan,
+        "se": c.se if ok else np.nan,
+        "lo": c.lo if ok else np.nan,
+        "hi": c.hi if ok else np.nan,
+        "flag": c.flag,
+    }
+
+
+def scatter_summary(banks: pd.DataFrame) -> pd.DataFrame:
+    """Per L: banks, banks with a w_c, the mean and standard deviation of their w_c, the median and
+    rms of their bootstrap errors, chi^2/dof of the scatter in those errors with its p-value, and
+    the standard deviation over the median error."""
+    from scipy.stats import chi2
+
+    out = []
+    for length, g in banks.groupby("L"):
+        good = g[np.isfinite(g["w_c"]) & (g["se"] > 0)]
+        n = len(good)
+        wc, se = good["w_c"].to_numpy(float), good["se"].to_numpy(float)
+        sd = float(np.std(wc, ddof=1)) if n > 1 else np.nan
+        stat = float(np.sum(((wc - wc.mean()) / se) ** 2)) if n > 1 else np.nan
+        out.append(
+            {
+                "L": float(length),
+                "banks": len(g),
+                "banks_with_w_c": n,
+                "mean_w_c": float(wc.mean()) if n else np.nan,
+                "sd_w_c": sd,
+                "median_se": float(np.median(se)) if n else np.nan,
+                "rms_se": float(math.sqrt(np.mean(se**2))) if n else np.nan,
+                "chi2_per_dof": stat / (n - 1) if n > 1 else np.nan,
+                "p": float(chi2.sf(stat, n - 1)) if n > 1 else np.nan,
+                "sd_over_median_se": sd / float(np.median(se)) if n > 1 else np.nan,
+            }
+        )
+    return pd.DataFrame(out)
