@@ -109,3 +109,16 @@ def height_statistics(
                 }
             )
     return pd.DataFrame(rows), sigma_reps
+
+
+def critical_width_of(discharges: pd.DataFrame, length: float, replicates: int, seed: int, model: str, window):
+    """w_c of one L's discharges as a bank's studies read it: the height table of that L sorted by w
+    (:func:`height_statistics` at 95 %), its sigma_h/L replicates, and the peak fit of sigma_h/L
+    with its bootstrap interval (:func:`pilesim.analysis.fits.critical_width`)."""
+    from . import fits
+
+    table, reps = height_statistics(discharges, replicates, 0.95, seed)
+    table = table.sort_values("w")
+    sigma_reps = reps[float(length)]
+    c = fits.critical_width(table["w"], table["sigma_h_over_L"], table["sigma_se"], sigma_reps, model, window)
+    return table, sigma_reps, c

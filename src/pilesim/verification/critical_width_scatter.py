@@ -41,9 +41,7 @@ def critical_width_of_bank(
     d, _, error = _discharge_bank(bank, widths, None, protocol or DischargeProtocol())
     if error:
         raise RuntimeError(f"critical width scatter L={length:g} seed={seed}: {error}")
-    table, reps = statistics.height_statistics(d, replicates, 0.95, int(seed))
-    t = table.sort_values("w")
-    c = fits.critical_width(t["w"], t["sigma_h_over_L"], t["sigma_se"], reps[float(length)], model, window)
+    _, _, c = statistics.critical_width_of(d, length, replicates, int(seed), model, window)
     ok = c.ok
     return {
         "L": float(length),

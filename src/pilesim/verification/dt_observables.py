@@ -76,12 +76,12 @@ def _observables(d: pd.DataFrame, ns, replicates: int, seed: int, model: str, wi
     ]
     if d.empty:
         return out
-    table, reps = statistics.height_statistics(d, replicates, 0.95, seed)
     length = float(d["L"].iloc[0])
+    table, _, c = statistics.critical_width_of(d, length, replicates, seed, model, window)
     _, _, h = statistics.height_matrix(d, length)
     picks = statistics.bootstrap_pile_ids(np.arange(h.shape[0]), replicates, seed + 1)
     mean_se = np.nanstd(np.nanmean(h[picks], axis=1), axis=0, ddof=1)
-    for k, row in enumerate(table.sort_values("w").itertuples()):
+    for k, row in enumerate(table.itertuples()):
         out.append(
             {"observable": "mean_h_over_L", "w": row.w, "value": row.mean_h_over_L, "error": mean_se[k], "sample": None}
         )
@@ -99,8 +99,6 @@ def _observables(d: pd.DataFrame, ns, replicates: int, seed: int, model: str, wi
         out.append(
             {"observable": "F(s)", "w": float(w), "value": float(sizes.mean()), "error": np.nan, "sample": sizes}
         )
-    t = table.sort_values("w")
-    c = fits.critical_width(t["w"], t["sigma_h_over_L"], t["sigma_se"], reps[length], model, window)
     out.append(
         {"observable": "w_c", "w": np.nan, "value": c.fit.centre if c.ok else np.nan, "error": c.se, "sample": None}
     )
@@ -346,11 +344,9 @@ def _paired_z(
 def _paired_statistics(d: pd.DataFrame, length: float, picks: np.ndarray, replicates: int, seed: int, model, window):
     """One step's height table (sorted by w), its sigma_h/L replicates, the replicates of <h>/L on
     ``picks``, and the peak fit with its bootstrap centres."""
-    table, reps = statistics.height_statistics(d, replicates, 0.95, seed)
-    table = table.sort_values("w")
+    table, sigma_reps, c = statistics.critical_width_of(d, length, replicates, seed, model, window)
     _, _, h = statistics.height_matrix(d, length)
-    c = fits.critical_width(table["w"], table["sigma_h_over_L"], table["sigma_se"], reps[length], model, window)
-    return table, reps[length], np.nanmean(h[picks], axis=1), c
+    return table, sigma_reps, np.nanmean(h[picks], axis=1), c
 
 
 def discharge_dt_observables(
@@ -607,16 +603,26 @@ def _deposition_dt_observables(
                     }
                 )
                 continue
-            bank_rows = _paired_bank_rows(base, ns, hs, ref_n, ref_h, picks, s == steps[0])
             if widths is None:
-                rows += bank_rows
-                continue
-            for r in bank_rows:
-                r["observable"] = BANK_NAMES.get(r["observable"], r["observable"])
-                r["w"] = np.nan
-            rows += bank_rows
-            rows += _paired_discharge_rows(base, stats[s], stats[steps[0]], d, ref_d, s == steps[0])
+                rows += _paired_bank_rows(base, ns, hs, ref_n, ref_h, picks, s == steps[0])
+            else:
+                rows += paired_bank_and_discharge_rows(
+                    base, ns, hs, ref_n, ref_h, picks, stats[s], stats[steps[0]], d, ref_d, s == steps[0]
+                )
     return pd.DataFrame(rows)
+
+
+def paired_bank_and_discharge_rows(
+    base: dict, ns, hs, ref_n, ref_h, picks, stats, ref_stats, d, ref_d, is_reference: bool
+) -> list[dict]:
+    """A bank and its discharges against the reference bank and its discharges: the bank's rows
+    (:func:`_paired_bank_rows`, its own h named apart by ``BANK_NAMES``), then the discharge rows
+    (:func:`_paired_discharge_rows`)."""
+    rows = _paired_bank_rows(base, ns, hs, ref_n, ref_h, picks, is_reference)
+    for r in rows:
+        r["observable"] = BANK_NAMES.get(r["observable"], r["observable"])
+        r["w"] = np.nan
+    return rows + _paired_discharge_rows(base, stats, ref_stats, d, ref_d, is_reference)
 
 
 def _paired_bank_rows(base: dict, ns, hs, ref_n, ref_h, picks, is_reference: bool) -> list[dict]:

@@ -23,14 +23,7 @@ from ..analysis import fits, statistics
 from ..deposition import DepositionProtocol, deposit
 from ..discharge import DischargeProtocol, centre_height
 from ..params import Params
-from .dt_observables import (
-    BANK_NAMES,
-    _discharge_bank,
-    _paired_bank_rows,
-    _paired_discharge_rows,
-    _paired_statistics,
-    difference_counts,
-)
+from .dt_observables import _discharge_bank, _paired_statistics, difference_counts, paired_bank_and_discharge_rows
 
 
 def rain_stop_observables(
@@ -82,12 +75,9 @@ def rain_stop_observables(
                 "cpu_s_per_discharge": per_discharge,
                 "unstable": "",
             }
-            bank_rows = _paired_bank_rows(base, ns, hs, ref_n, ref_h, picks, v == reference)
-            for r in bank_rows:
-                r["observable"] = BANK_NAMES.get(r["observable"], r["observable"])
-                r["w"] = np.nan
-            rows += bank_rows
-            rows += _paired_discharge_rows(base, stats[v], stats[reference], d, ref_d, v == reference)
+            rows += paired_bank_and_discharge_rows(
+                base, ns, hs, ref_n, ref_h, picks, stats[v], stats[reference], d, ref_d, v == reference
+            )
     return pd.DataFrame(rows)
 
 

@@ -103,9 +103,7 @@ def critical_width_vs_piles(
             b = deposit_times[(deposit_times["L"] == length) & deposit_times["pile_id"].isin(keep)]
             t_sub = discharge_times[(discharge_times["L"] == length) & discharge_times["pile_id"].isin(keep)]
             cpu += float(b["wall_s"].sum() + t_sub["wall_s"].sum())
-            table, reps = statistics.height_statistics(sub, replicates, 0.95, seed)
-            t = table.sort_values("w")
-            c = fits.critical_width(t["w"], t["sigma_h_over_L"], t["sigma_se"], reps[float(length)], model, window)
+            _, _, c = statistics.critical_width_of(sub, length, replicates, seed, model, window)
             centre = c.fit.centre if c.fit.ok else np.nan
             rows.append(
                 {
