@@ -119,6 +119,13 @@ properties:
         description: fit sigma_h(w) within this distance of its largest point (null = all widths)
         type: [number, "null"]
         exclusiveMinimum: 0
+      w_c_error_scale:
+        description: >-
+          every w_c(L) interval widened about its estimate by this factor over the pile bootstrap's
+          (1 = the bootstrap as it is); measured by the verification study critical_width_scatter
+        type: number
+        minimum: 1
+        maximum: 10
   verification:
     description: the verification target (snakemake verification)
     type: object
@@ -139,8 +146,8 @@ properties:
       dt_piles: {type: array, items: {type: integer, minimum: 2}}
       pile_count_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
       pile_count_piles: {type: array, items: {type: integer, minimum: 2}}
-      scatter_length: {type: number, exclusiveMinimum: 0, description: L of the study of w_c's bootstrap error}
-      scatter_piles: {type: integer, minimum: 2, description: piles of each of its banks}
+      scatter_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, description: lengths of the study of w_c's bootstrap error}
+      scatter_piles: {type: array, items: {type: integer, minimum: 2}, description: piles of each of its banks at each length}
       scatter_seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 2, uniqueItems: true, description: one independent bank per seed}
       refine_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
       refine_piles: {type: array, items: {type: integer, minimum: 2}}

@@ -28,8 +28,8 @@ verification:
   rain_stop_windows: [10, 5]
   pile_count_lengths: [10]
   pile_count_piles: [2]
-  scatter_length: 15
-  scatter_piles: 4
+  scatter_lengths: [15]
+  scatter_piles: [4]
   scatter_seeds: [3, 4]
   refine_lengths: [15]
   refine_piles: [4]

@@ -182,6 +182,25 @@ def test_a_flagged_fit_is_not_a_critical_width():
     assert not c.ok
 
 
+def test_widening_the_error_of_w_c_scales_its_interval_and_error_about_the_same_centre():
+    rng = np.random.default_rng(7)
+    w = np.arange(1.0, 7.01, 0.5)
+    sigma = 0.1 * np.exp(-0.5 * ((w - 4.0) / 0.7) ** 2)
+    reps = sigma + rng.normal(0, 0.004, (300, w.size))
+    err = np.full(w.size, 0.004)
+    raw = fits.critical_width(w, sigma, err, reps)
+    wide = fits.critical_width(w, sigma, err, reps, error_scale=1.5)
+    assert raw.ok and wide.ok and wide.fit.centre == raw.fit.centre and raw.error_scale == 1.0
+    # every replicate 1.5x as far from the centre: the interval's ends and the error follow exactly
+    centre = raw.fit.centre
+    assert wide.lo == pytest.approx(centre + 1.5 * (raw.lo - centre), abs=1e-12)
+    assert wide.hi == pytest.approx(centre + 1.5 * (raw.hi - centre), abs=1e-12)
+    assert wide.se == pytest.approx(1.5 * raw.se) and wide.bootstrap_se == pytest.approx(raw.se)
+    assert np.allclose(wide.centres - centre, 1.5 * (raw.centres - centre), equal_nan=True)
+    with pytest.raises(ValueError, match="error_scale"):
+        fits.critical_width(w, sigma, err, reps, error_scale=0.5)
+
+
 def test_pilesim_readme_fills_both_generated_blocks(tmp_path):
     from pilesim import cli
 

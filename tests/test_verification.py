@@ -80,7 +80,7 @@ def test_critical_width_error_shrinks_with_piles():
     t = v.critical_width_vs_piles(d, deposit_times, discharge_times, fractions=(0.25, 1.0), replicates=100)
     cpu = t.loc[t["quantity"] == "w_c(inf)"].set_index("fraction")["cpu_s"]
     assert cpu[1.0] == pytest.approx(2 * (80 * 1.0 + 80 * 21 * 0.1))  # every pile of both L, all 21 widths
-    se = t[t["quantity"] == "w_c(L)"].pivot(index="L", columns="fraction", values="bootstrap_se")
+    se = t[t["quantity"] == "w_c(L)"].pivot(index="L", columns="fraction", values="se")
     assert (se[1.0] < se[0.25]).all()
 
 
@@ -303,6 +303,12 @@ def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors(
     assert s["banks"] == 3 and s["banks_with_w_c"] == 2
     assert s["mean_w_c"] == pytest.approx(3.1) and s["sd_w_c"] == pytest.approx(0.2 / np.sqrt(2))
     assert s["chi2_per_dof"] == pytest.approx(2.0) and s["sd_over_median_se"] == pytest.approx(np.sqrt(2))
+    # the same errors widened by sqrt(2) account for that scatter exactly: chi^2/dof = 1
+    widened = scatter_summary(banks, error_scale=np.sqrt(2)).iloc[0]
+    assert widened["chi2_per_dof_widened"] == pytest.approx(1.0) and widened["p_widened"] == pytest.approx(
+        0.3173, abs=1e-4
+    )
+    assert widened["chi2_per_dof"] == pytest.approx(2.0)  # the bootstrap's own errors, unchanged
     # banks that agree exactly have no scatter, whatever their errors
     same = scatter_summary(banks.assign(w_c=[3.0, 3.0, 3.0], se=[0.1, 0.2, 0.3])).iloc[0]
     assert same["chi2_per_dof"] == 0.0 and same["p"] == pytest.approx(1.0)

@@ -59,6 +59,16 @@ def test_full_run_makes_all_five_figures_and_the_summary(project):
     for rule_log in ("deposit", "discharge"):
         assert any("piles done" in p.read_text() for p in (project / "logs" / rule_log).glob("*.log"))
     assert list((project / "benchmarks").rglob("*.tsv"))
+    import numpy as np
+    import pandas as pd
+
+    # every w_c(L) interval widened by statistics.w_c_error_scale (the package default) about its
+    # estimate; the bootstrap's own error kept beside it, and the summary says so
+    peaks = pd.read_parquet(project / "results" / "statistics" / "peaks.parquet")
+    assert (peaks["error_scale"] == 1.4).all()
+    fitted = peaks[np.isfinite(peaks["w_c"]) & np.isfinite(peaks["w_c_se"])]
+    assert np.allclose(fitted["w_c_se"], 1.4 * fitted["w_c_bootstrap_se"])
+    assert "widened 1.4x" in (project / "results" / "summary.md").read_text()
 
 
 def test_the_run_compares_itself_with_the_paper(project):
@@ -234,6 +244,8 @@ def test_verification_target_writes_its_tables_and_figures(project):
     # w_c's bootstrap error against the scatter of independent banks: one bank per seed
     scatter = pd.read_csv(out / "critical_width_scatter_summary.csv")
     assert list(scatter["banks"]) == [2] and list(scatter["L"]) == [15.0]
+    # (their chi^2 needs two banks with a w_c, which four piles at L = 15 need not give)
+    assert list(scatter["error_scale"]) == [1.4] and "chi2_per_dof_widened" in scatter
     stop = pd.read_csv(out / "stop_rule.csv")
     assert len(stop) == 6 and set(stop["w"]) == {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}
     assert (stop["steps_early"] <= stop["steps_strict"]).all()

@@ -28,16 +28,20 @@ from .verification.settings import VerificationSettings
 @dataclass(frozen=True)
 class StatisticsSettings:
     """Bootstrap replicates and confidence of every interval; the peak model and
-    fit window of sigma_h(w)."""
+    fit window of sigma_h(w); how much wider than its pile bootstrap a w_c(L) interval is
+    (``w_c_error_scale``, measured by the verification study critical_width_scatter)."""
 
     bootstrap: int = statistics.BOOTSTRAP_REPLICATES
     confidence: float = statistics.CONFIDENCE
     peak: str = fits.PEAK_MODEL
     peak_window: float | None = fits.PEAK_WINDOW
+    w_c_error_scale: float = fits.W_C_ERROR_SCALE
 
     def __post_init__(self) -> None:
         if self.peak not in fits.PEAKS:
             raise ValueError(f"peak must be one of {sorted(fits.PEAKS)}, got {self.peak!r}")
+        if not (isinstance(self.w_c_error_scale, (int, float)) and self.w_c_error_scale >= 1.0):
+            raise ValueError(f"w_c_error_scale must be a number >= 1, got {self.w_c_error_scale!r}")
 
 
 FIG1_OUTCOMES = ("clog", "collapse")
@@ -352,24 +356,17 @@ def check_config(config: dict[str, Any]) -> dict[str, Any]:
             f"take dt_safety (0 < dt_safety < 1) times the bound"
         )
     verify = resolved["verification"]
-    if len(verify["dt_lengths"]) != len(verify["dt_piles"]):
-        raise ValueError(
-            f"config key 'verification.dt_piles': {len(verify['dt_piles'])} entries for "
-            f"{len(verify['dt_lengths'])} dt_lengths; give one pile count per length"
-        )
-    if len(verify["refine_lengths"]) != len(verify["refine_piles"]):
-        raise ValueError(
-            f"config key 'verification.refine_piles': {len(verify['refine_piles'])} entries for "
-            f"{len(verify['refine_lengths'])} refine_lengths; give one pile count per length"
-        )
+    # every study that pairs its lengths with pile counts: one count per length
+    for study in ("dt", "refine", "pile_count", "scatter"):
+        study_lengths, study_piles = verify[f"{study}_lengths"], verify[f"{study}_piles"]
+        if len(study_lengths) != len(study_piles):
+            raise ValueError(
+                f"config key 'verification.{study}_piles': {len(study_piles)} entries for "
+                f"{len(study_lengths)} {study}_lengths; give one pile count per length"
+            )
     for name, grid in verify["refine_grids"].items():
         if grid.get("refine"):
             _refinement(f"verification.refine_grids.{name}", float(grid["step"]), grid["refine"])
-    if len(verify["pile_count_lengths"]) != len(verify["pile_count_piles"]):
-        raise ValueError(
-            f"config key 'verification.pile_count_piles': {len(verify['pile_count_piles'])} entries for "
-            f"{len(verify['pile_count_lengths'])} pile_count_lengths; give one pile count per length"
-        )
     # figures: the L they show must be run, the pile must exist
     for name in ("fig1", "fig2"):
         wanted = resolved["figures"][name]["length"]

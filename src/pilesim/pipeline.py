@@ -363,8 +363,12 @@ def peaks(
     out: str,
     out_reps: str,
     workers: int = 1,
+    error_scale: float = fits.W_C_ERROR_SCALE,
 ) -> None:
-    """w_c(L): the peak of sigma_h(w), with a bootstrap interval from the pile-resampled replicates.
+    """w_c(L): the peak of sigma_h(w), with a bootstrap interval from the pile-resampled replicates,
+    widened about the estimate by ``error_scale`` (``statistics.w_c_error_scale``; the replicate
+    table holds the widened centres, so w_c(inf) inherits them). ``w_c_bootstrap_se`` keeps the
+    bootstrap's own error.
 
     The replicates' fits (nearly all of the work) run on ``workers`` processes; the result
     does not depend on how many.
@@ -381,7 +385,9 @@ def peaks(
     tasks = {length: (w, r, err) for length, (w, _, err, r) in curves.items()}
     centres = fits.bootstrap_centres_in_parallel(tasks, model, window, workers)
     for length, (w, sigma, err, r) in curves.items():
-        c = fits.critical_width(w, sigma, err, r, model, window, confidence, centres=centres[length])
+        c = fits.critical_width(
+            w, sigma, err, r, model, window, confidence, centres=centres[length], error_scale=error_scale
+        )
         f = c.fit
         rows.append(
             {
@@ -392,6 +398,8 @@ def peaks(
                 "w_c_lo": c.lo,
                 "w_c_hi": c.hi,
                 "w_c_se": c.se,
+                "w_c_bootstrap_se": c.bootstrap_se,
+                "error_scale": error_scale,  # as configured; applied where the fit has a centre
                 "amplitude": f.amplitude,
                 "width": f.width,
                 "base": f.base,
@@ -486,7 +494,14 @@ def summary(bank_tables: Sequence[str], peak_table: str, critical_json: str, out
         lines.append("")
         lines.append("w_c(∞): not extrapolated (fewer than two lengths with a fitted peak).")
     lines.append("")
-    lines.append(f"Intervals: {100 * crit['confidence']:.0f} % bootstrap over piles.")
+    scale = float(p["error_scale"].max()) if "error_scale" in p and len(p) else 1.0
+    widened = (
+        f", those of w_c widened {scale:g}x about each estimate (statistics.w_c_error_scale: independent banks "
+        "scatter that much more than their pile bootstrap says)"
+        if scale > 1.0
+        else ""
+    )
+    lines.append(f"Intervals: {100 * crit['confidence']:.0f} % bootstrap over piles{widened}.")
     write_text("\n".join(lines) + "\n", out_md)
 
 
@@ -532,13 +547,14 @@ def verification_critical_width_of_bank(
     _verification_table(f"critical_width_scatter L={length:g} seed={seed}", pd.DataFrame([row]), out)
 
 
-def verification_critical_width_scatter(tables: Sequence[str], out: str, summary_out: str) -> None:
-    """The banks of the scatter study together, and their scatter against their bootstrap errors."""
+def verification_critical_width_scatter(tables: Sequence[str], error_scale: float, out: str, summary_out: str) -> None:
+    """The banks of the scatter study together, and their scatter against their bootstrap errors, as they
+    are and widened by ``error_scale`` (``statistics.w_c_error_scale``)."""
     from .verification.critical_width_scatter import scatter_summary
 
     banks = pd.concat([pd.read_csv(t) for t in tables], ignore_index=True)
     _verification_table("critical_width_scatter", banks, out)
-    _verification_table("critical_width_scatter_summary", scatter_summary(banks), summary_out)
+    _verification_table("critical_width_scatter_summary", scatter_summary(banks, error_scale), summary_out)
 
 
 def verification_statistical_accuracy(length: float, piles: int, widths: Sequence[float], seed: int, out: str) -> None:

@@ -119,10 +119,11 @@ def timing_tables(stage):
 
 DT_LENGTHS = [format_length(length) for length in VERIFY["dt_lengths"]]
 REFINE_LENGTHS = [format_length(length) for length in VERIFY["refine_lengths"]]
+SCATTER_LENGTHS = [format_length(length) for length in VERIFY["scatter_lengths"]]
 
 
 def study_piles(study, length):
-    """Piles of a verification study ("dt", "refine") at one of its lengths: its
+    """Piles of a verification study ("dt", "refine", "scatter") at one of its lengths: its
     <study>_lengths and <study>_piles pair up."""
     lengths = [format_length(x) for x in VERIFY[f"{study}_lengths"]]
     return dict(zip(lengths, VERIFY[f"{study}_piles"]))[format_length(float(length))]

@@ -69,6 +69,7 @@ rule statistics_peaks:
         model=STATS["peak"],
         window=STATS["peak_window"],
         confidence=STATS["confidence"],
+        error_scale=STATS["w_c_error_scale"],
     script:
         "../scripts/peaks.py"
 

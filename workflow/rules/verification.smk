@@ -336,16 +336,16 @@ rule verification_critical_width_of_bank:
     input:
         kernels=KERNELS,
     output:
-        "results/verification/critical_width_scatter/seed{seed}.csv",
+        "results/verification/critical_width_scatter/L{L}_seed{seed}.csv",
     log:
-        "logs/verification/critical_width_scatter_seed{seed}.log",
+        "logs/verification/critical_width_scatter_L{L}_seed{seed}.log",
     benchmark:
-        "benchmarks/verification/critical_width_scatter_seed{seed}.tsv"
+        "benchmarks/verification/critical_width_scatter_L{L}_seed{seed}.tsv"
     wildcard_constraints:
         seed=r"\d+",
     params:
-        length=VERIFY["scatter_length"],
-        piles=VERIFY["scatter_piles"],
+        length=lambda wc: float(wc.L),
+        piles=lambda wc: study_piles("scatter", wc.L),
         seed=lambda wc: int(wc.seed),
         widths=[float(w) for w in WIDTHS],
         replicates=STATS["bootstrap"],
@@ -360,7 +360,8 @@ rule verification_critical_width_of_bank:
 rule verification_critical_width_scatter:
     input:
         expand(
-            "results/verification/critical_width_scatter/seed{seed}.csv",
+            "results/verification/critical_width_scatter/L{L}_seed{seed}.csv",
+            L=SCATTER_LENGTHS,
             seed=VERIFY["scatter_seeds"],
         ),
     output:
@@ -375,6 +376,8 @@ rule verification_critical_width_scatter:
         "logs/verification/critical_width_scatter.log",
     benchmark:
         "benchmarks/verification/critical_width_scatter.tsv"
+    params:
+        error_scale=STATS["w_c_error_scale"],
     script:
         "../scripts/verification_critical_width_scatter.py"
 

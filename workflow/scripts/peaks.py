@@ -12,4 +12,5 @@ with pipeline.logged(snakemake.log[0]):
         snakemake.output.table,
         snakemake.output.replicates,
         snakemake.threads,
+        p.error_scale,
     )

@@ -3,4 +3,6 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     o = snakemake.output
-    pipeline.verification_critical_width_scatter(list(snakemake.input), o.table, o.summary)
+    pipeline.verification_critical_width_scatter(
+        list(snakemake.input), snakemake.params.error_scale, o.table, o.summary
+    )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass
 
@@ -19,6 +20,12 @@ def lorentzian(w, amplitude, centre, width, base):
 PEAKS = {"gaussian": gaussian, "lorentzian": lorentzian}
 PEAK_MODEL = "gaussian"
 PEAK_WINDOW = 1.5  # fit sigma_h(w) within this distance (in d) of its largest point
+#: How much wider than its pile bootstrap the error of a w_c(L) is, measured: independent banks of the
+#: default study's sizes scatter that much more than their own bootstrap errors say (the verification
+#: study critical_width_scatter, 16 banks of 48 piles at L = 25 and 16 of 32 at L = 50: chi^2/dof of
+#: their w_c in their own errors 2.08 and 1.80, pooled over the 30 dof 1.94 = 1.39^2; README, "The
+#: error of w_c"). Every w_c(L) interval of the package is widened by it, about its estimate
+W_C_ERROR_SCALE = 1.4
 
 
 @dataclass
@@ -148,11 +155,18 @@ class CriticalWidth:
     every pile-resampled bootstrap replicate of sigma_h(w)."""
 
     fit: PeakFit
-    centres: np.ndarray  # one per replicate, NaN where that fit failed
+    centres: np.ndarray  # one per replicate, NaN where that fit failed, widened by error_scale
     lo: float  # percentile interval (NaN with fewer than 20 successful replicates)
     hi: float
     se: float  # standard deviation of the successful replicates (NaN with fewer than 2)
     flag: str = ""  # why this fit is not a w_c (empty: it is one)
+    #: the replicates' spread about the fitted centre is this many times the bootstrap's own
+    error_scale: float = 1.0
+
+    @property
+    def bootstrap_se(self) -> float:
+        """The pile bootstrap's own standard error, before ``error_scale``."""
+        return self.se / self.error_scale
 
     @property
     def ok(self) -> bool:
@@ -172,20 +186,30 @@ def critical_width(
     window: float | None = PEAK_WINDOW,
     confidence: float = 0.95,
     centres: np.ndarray | None = None,
+    error_scale: float = 1.0,
 ) -> CriticalWidth:
     """The peak fit of sigma(w) with its bootstrap interval (``sigma_replicates``: [replicate, width]).
 
     ``centres``: the replicates' fitted centres, if already computed (:func:`bootstrap_centres`).
+    ``error_scale``: each replicate's centre is moved that many times as far from the fitted one
+    (1: the pile bootstrap as it is; :data:`W_C_ERROR_SCALE`: as wide as independent banks scatter),
+    so that the interval, the standard error and every use of the replicates widen alike.
     """
+    if not (math.isfinite(error_scale) and error_scale >= 1.0):
+        raise ValueError(f"error_scale must be a finite number >= 1, got {error_scale!r}")
     w = np.asarray(w, float)
     f = fit_peak(w, sigma, sigma_err, model, window)
     if centres is None:
         centres = bootstrap_centres(w, sigma_replicates, sigma_err, model, window)
+    applied = float(error_scale) if np.isfinite(f.centre) else 1.0
+    if applied != 1.0:
+        centres = f.centre + applied * (centres - f.centre)
     good = centres[np.isfinite(centres)]
     alpha = 0.5 * (1 - confidence)
     lo, hi = np.quantile(good, [alpha, 1 - alpha]) if good.size >= 20 else (np.nan, np.nan)
     se = float(np.std(good, ddof=1)) if good.size > 1 else np.nan
-    return CriticalWidth(f, centres, float(lo), float(hi), se, peak_flag(w, sigma, f, float(lo), float(hi)))
+    flag = peak_flag(w, sigma, f, float(lo), float(hi))
+    return CriticalWidth(f, centres, float(lo), float(hi), se, flag, applied)
 
 
 def peak_flag(w, sigma, fit: PeakFit, lo: float, hi: float) -> str:

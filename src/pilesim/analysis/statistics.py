@@ -111,14 +111,27 @@ def height_statistics(
     return pd.DataFrame(rows), sigma_reps
 
 
-def critical_width_of(discharges: pd.DataFrame, length: float, replicates: int, seed: int, model: str, window):
+def critical_width_of(
+    discharges: pd.DataFrame,
+    length: float,
+    replicates: int,
+    seed: int,
+    model: str,
+    window,
+    error_scale: float | None = None,
+):
     """w_c of one L's discharges as a bank's studies read it: the height table of that L sorted by w
     (:func:`height_statistics` at 95 %), its sigma_h/L replicates, and the peak fit of sigma_h/L
-    with its bootstrap interval (:func:`pilesim.analysis.fits.critical_width`)."""
+    with its bootstrap interval (:func:`pilesim.analysis.fits.critical_width`), widened by
+    ``error_scale`` (None: :data:`pilesim.analysis.fits.W_C_ERROR_SCALE`, as every w_c of the package;
+    1: the pile bootstrap's own, which the scatter study measures)."""
     from . import fits
 
+    error_scale = fits.W_C_ERROR_SCALE if error_scale is None else error_scale
     table, reps = height_statistics(discharges, replicates, 0.95, seed)
     table = table.sort_values("w")
     sigma_reps = reps[float(length)]
-    c = fits.critical_width(table["w"], table["sigma_h_over_L"], table["sigma_se"], sigma_reps, model, window)
+    c = fits.critical_width(
+        table["w"], table["sigma_h_over_L"], table["sigma_se"], sigma_reps, model, window, error_scale=error_scale
+    )
     return table, sigma_reps, c

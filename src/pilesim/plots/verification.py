@@ -103,16 +103,14 @@ def critical_width_vs_piles(table: pd.DataFrame, outputs) -> None:
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, 2.6))
         for length, g in table[table["quantity"] == "w_c(L)"].groupby("L"):
-            g = g.dropna(subset=["bootstrap_se"])
-            ax.loglog(g["piles"], g["bootstrap_se"], "o-", label=f"$w_c$(L = {length:g})")
-        inf = table[table["quantity"] == "w_c(inf)"].dropna(subset=["bootstrap_se"])
+            g = g.dropna(subset=["se"])
+            ax.loglog(g["piles"], g["se"], "o-", label=f"$w_c$(L = {length:g})")
+        inf = table[table["quantity"] == "w_c(inf)"].dropna(subset=["se"])
         if len(inf):
             piles = table[table["quantity"] == "w_c(L)"].groupby("fraction")["piles"].max()
-            ax.loglog(piles.loc[inf["fraction"]].to_numpy(), inf["bootstrap_se"], "s-k", label=r"$w_c(\infty)$")
+            ax.loglog(piles.loc[inf["fraction"]].to_numpy(), inf["se"], "s-k", label=r"$w_c(\infty)$")
             x = piles.to_numpy(float)
-            ax.loglog(
-                x, inf["bootstrap_se"].iloc[-1] * np.sqrt(x.max() / x), ":", color="0.5", label=r"$\propto n^{-1/2}$"
-            )
+            ax.loglog(x, inf["se"].iloc[-1] * np.sqrt(x.max() / x), ":", color="0.5", label=r"$\propto n^{-1/2}$")
         ax.set_xlabel("piles per L")
         ax.set_ylabel("bootstrap standard error")
         ax.legend(frameon=False)

@@ -7,6 +7,12 @@ w_c(L): if each bootstrap error is right, their scatter matches it, chi^2/dof = 
 / se^2) / (banks - 1) is near 1 and the standard deviation of the w_c over the banks is near the
 typical se. A ratio above one says by how much a z built on the bootstrap error overstates a
 difference.
+
+The banks' errors here are the bootstrap's own (``error_scale`` 1). The statistics stage widens every
+w_c(L) interval by ``statistics.w_c_error_scale``, the ratio this study measures; the summary also
+gives chi^2/dof in the widened errors. The studies that compare two runs of the same piles (time
+steps, stop rules) keep the bootstrap's own error: a narrower error flags a difference sooner, so
+their verdicts err on the strict side.
 """
 
 from __future__ import annotations
@@ -41,7 +47,8 @@ def critical_width_of_bank(
     d, _, error = _discharge_bank(bank, widths, None, protocol or DischargeProtocol())
     if error:
         raise RuntimeError(f"critical width scatter L={length:g} seed={seed}: {error}")
-    _, _, c = statistics.critical_width_of(d, length, replicates, int(seed), model, window)
+    # the bootstrap's own error: this study measures how much wider the truth is
+    _, _, c = statistics.critical_width_of(d, length, replicates, int(seed), model, window, error_scale=1.0)
     ok = c.ok
     return {
         "L": float(length),
@@ -55,10 +62,11 @@ def critical_width_of_bank(
     }
 
 
-def scatter_summary(banks: pd.DataFrame) -> pd.DataFrame:
+def scatter_summary(banks: pd.DataFrame, error_scale: float = 1.0) -> pd.DataFrame:
     """Per L: banks, banks with a w_c, the mean and standard deviation of their w_c, the median and
-    rms of their bootstrap errors, chi^2/dof of the scatter in those errors with its p-value, and
-    the standard deviation over the median error."""
+    rms of their bootstrap errors, chi^2/dof of the scatter in those errors with its p-value, the
+    standard deviation over the median error (what ``statistics.w_c_error_scale`` should be), and
+    chi^2/dof with its p once every error is widened by ``error_scale`` (near 1 if that scale is right)."""
     from scipy.stats import chi2
 
     out = []
@@ -68,6 +76,7 @@ def scatter_summary(banks: pd.DataFrame) -> pd.DataFrame:
         wc, se = good["w_c"].to_numpy(float), good["se"].to_numpy(float)
         sd = float(np.std(wc, ddof=1)) if n > 1 else np.nan
         stat = float(np.sum(((wc - wc.mean()) / se) ** 2)) if n > 1 else np.nan
+        widened = stat / error_scale**2
         out.append(
             {
                 "L": float(length),
@@ -80,6 +89,9 @@ def scatter_summary(banks: pd.DataFrame) -> pd.DataFrame:
                 "chi2_per_dof": stat / (n - 1) if n > 1 else np.nan,
                 "p": float(chi2.sf(stat, n - 1)) if n > 1 else np.nan,
                 "sd_over_median_se": sd / float(np.median(se)) if n > 1 else np.nan,
+                "error_scale": float(error_scale),
+                "chi2_per_dof_widened": widened / (n - 1) if n > 1 else np.nan,
+                "p_widened": float(chi2.sf(widened, n - 1)) if n > 1 else np.nan,
             }
         )
     return pd.DataFrame(out)

@@ -71,7 +71,14 @@ def refinement_study(
             heights, reps = statistics.height_statistics(d, replicates, confidence, seed)
             heights = heights.sort_values("w")
             c = fits.critical_width(
-                heights["w"], heights["sigma_h_over_L"], heights["sigma_se"], reps[length], model, window, confidence
+                heights["w"],
+                heights["sigma_h_over_L"],
+                heights["sigma_se"],
+                reps[length],
+                model,
+                window,
+                confidence,
+                error_scale=fits.W_C_ERROR_SCALE,
             )
             rows.append(
                 {

@@ -22,8 +22,9 @@ class VerificationSettings:
     ``pile_count_*``: the lengths and piles per length of the pile-count study
     (N under each open choice of the deposition protocol); ``refine_*``: the lengths, piles per
     length and width grids of the study of what a refined grid buys (each grid as the
-    configuration's ``widths``); ``scatter_*``: the L, piles per bank and seeds (one bank each) of
-    the study of w_c's bootstrap error against the scatter of independent banks."""
+    configuration's ``widths``); ``scatter_*``: the lengths, piles per bank at each and seeds (one bank per
+    seed and length) of the study of w_c's bootstrap error against the scatter of independent banks
+    (the default study's pile counts at L = 25 and 50)."""
 
     length: float = 25.0
     piles: int = 8
@@ -45,9 +46,9 @@ class VerificationSettings:
     pile_count_piles: tuple[int, ...] = (16, 8, 4)
     refine_lengths: tuple[float, ...] = (50.0, 75.0)
     refine_piles: tuple[int, ...] = (32, 16)
-    scatter_length: float = 50.0
-    scatter_piles: int = 32
-    scatter_seeds: tuple[int, ...] = (11, 12, 13, 14, 15, 16, 17, 18)
+    scatter_lengths: tuple[float, ...] = (25.0, 50.0)
+    scatter_piles: tuple[int, ...] = (48, 32)
+    scatter_seeds: tuple[int, ...] = tuple(range(11, 27))
     refine_grids: dict = field(
         default_factory=lambda: {
             "uniform_0.5": {"min": 1.0, "max": 7.0, "step": 0.5},

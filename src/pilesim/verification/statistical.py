@@ -89,8 +89,9 @@ def critical_width_vs_piles(
     window: float | None = fits.PEAK_WINDOW,
     seed: int = 0,
 ) -> pd.DataFrame:
-    """Bootstrap error of w_c(L) and w_c(inf) with the first n piles of each L, against the CPU they cost
-    (the wall times of the timing tables: per bank pile and per discharge)."""
+    """Error of w_c(L) (its bootstrap's, widened as every w_c of the package) and of w_c(inf) with the
+    first n piles of each L, against the CPU they cost (the wall times of the timing tables: per bank
+    pile and per discharge)."""
     rows = []
     lengths = sorted(discharges["L"].unique())
     for frac in fractions:
@@ -112,7 +113,7 @@ def critical_width_vs_piles(
                     "L": float(length),
                     "quantity": "w_c(L)",
                     "value": centre,
-                    "bootstrap_se": c.se,
+                    "se": c.se,
                     "cpu_s": np.nan,
                 }
             )
@@ -134,7 +135,7 @@ def critical_width_vs_piles(
                 "L": np.inf,
                 "quantity": "w_c(inf)",
                 "value": value,
-                "bootstrap_se": err_inf,
+                "se": err_inf,
                 "cpu_s": cpu,
             }
         )
