@@ -23,7 +23,7 @@ PEAK_WINDOW = 1.5  # fit sigma_h(w) within this distance (in d) of its largest p
 #: How much wider than its pile bootstrap the error of a w_c(L) is, measured: independent banks of the
 #: default study's sizes scatter that much more than their own bootstrap errors say (the verification
 #: study critical_width_scatter, 16 banks of 48 piles at L = 25 and 16 of 32 at L = 50: chi^2/dof of
-#: their w_c in their own errors 2.08 and 1.80, pooled over the 30 dof 1.94 = 1.39^2; README, "The
+#: their w_c in their own errors 2.03 and 1.80, pooled over the 30 dof 1.92 = 1.39^2; README, "The
 #: error of w_c"). Every w_c(L) interval of the package is widened by it, about its estimate
 W_C_ERROR_SCALE = 1.4
 
