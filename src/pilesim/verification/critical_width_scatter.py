@@ -8,11 +8,11 @@ w_c(L): if each bootstrap error is right, their scatter matches it, chi^2/dof = 
 typical se. A ratio above one says by how much a z built on the bootstrap error overstates a
 difference.
 
-The banks' errors here are the bootstrap's own (``error_scale`` 1). The statistics stage widens every
-w_c(L) interval by ``statistics.w_c_error_scale``, the ratio this study measures; the summary also
-gives chi^2/dof in the widened errors. The studies that compare two runs of the same piles (time
-steps, stop rules) keep the bootstrap's own error: a narrower error flags a difference sooner, so
-their verdicts err on the strict side.
+The banks' errors here are the bootstrap's own (``error_scale`` 1). Every other w_c of the package is
+widened by the ratio this study measures: the statistics stage by ``statistics.w_c_error_scale``, the
+other verification studies (time steps, stop rules, refinement, error against piles) by
+:data:`pilesim.analysis.fits.W_C_ERROR_SCALE` through :func:`pilesim.analysis.statistics.critical_width_of`.
+The summary also gives chi^2/dof in the widened errors.
 """
 
 from __future__ import annotations
