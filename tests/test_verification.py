@@ -293,7 +293,7 @@ def test_a_step_is_consistent_with_its_reference_only_within_chance_and_family_w
 
 
 def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors():
-    from pilesim.verification.critical_width_scatter import critical_width_of_bank, scatter_summary
+    from pilesim.verification.critical_width_scatter import bank_discharges, critical_width_of_bank, scatter_summary
 
     # by hand: two banks 0.2 apart, each with se 0.1: sd = 0.1414, chi^2/dof = (1 + 1) / 1 = 2
     banks = pd.DataFrame(
@@ -313,5 +313,8 @@ def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors(
     same = scatter_summary(banks.assign(w_c=[3.0, 3.0, 3.0], se=[0.1, 0.2, 0.3])).iloc[0]
     assert same["chi2_per_dof"] == 0.0 and same["p"] == pytest.approx(1.0)
     # one bank of the study: its w_c (L = 25 has a sigma_h peak inside the grid) and its interval
-    row = critical_width_of_bank(25.0, 8, 3, [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0], replicates=50)
+    d = bank_discharges(25.0, 8, 3, [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0])
+    assert len(d) == 8 * 7 and set(d["seed"]) == {3}
+    row = critical_width_of_bank(d, replicates=50)
+    assert row["L"] == 25.0 and row["seed"] == 3 and row["piles"] == 8
     assert row["flag"] == "" and row["lo"] <= row["w_c"] <= row["hi"] and row["se"] > 0

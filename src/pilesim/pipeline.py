@@ -517,44 +517,48 @@ def verification_work_precision(out: str) -> None:
     _verification_table("work_precision", work_precision(), out)
 
 
-def verification_critical_width_of_bank(
+def verification_critical_width_scatter_bank(
     length: float,
     piles: int,
     seed: int,
     widths: Sequence[float],
-    replicates: int,
     physics: dict,
     deposition: dict,
     protocol: dict,
-    statistics: dict,
     out: str,
 ) -> None:
-    """One independent bank's w_c with its bootstrap error (the scatter study)."""
-    from .verification.critical_width_scatter import critical_width_of_bank
+    """One independent bank of the scatter study, discharged at every width: its discharge rows."""
+    from .verification.critical_width_scatter import bank_discharges
 
-    row = critical_width_of_bank(
+    d = bank_discharges(
         float(length),
         int(piles),
         int(seed),
         widths,
-        int(replicates),
         make_params(physics),
         make_deposition(deposition),
         make_discharge(protocol),
-        statistics["peak"],
-        statistics["peak_window"],
     )
-    _verification_table(f"critical_width_scatter L={length:g} seed={seed}", pd.DataFrame([row]), out)
+    log.info("critical_width_scatter L=%g seed=%d: %d discharges", length, seed, len(d))
+    write_table(d, out)
 
 
-def verification_critical_width_scatter(tables: Sequence[str], error_scale: float, out: str, summary_out: str) -> None:
-    """The banks of the scatter study together, and their scatter against their bootstrap errors, as they
-    are and widened by ``error_scale`` (``statistics.w_c_error_scale``)."""
-    from .verification.critical_width_scatter import scatter_summary
+def verification_critical_width_scatter(
+    banks: Sequence[str], replicates: int, statistics: dict, out: str, summary_out: str
+) -> None:
+    """Each bank's w_c with its bootstrap error (as the statistics stage reads a bank), and their scatter
+    against those errors, as they are and widened by ``statistics.w_c_error_scale``. The w_c are read
+    here, from the stored discharges, so a change of the estimator reruns this step alone."""
+    from .verification.critical_width_scatter import critical_width_of_bank, scatter_summary
 
-    banks = pd.concat([pd.read_csv(t) for t in tables], ignore_index=True)
-    _verification_table("critical_width_scatter", banks, out)
-    _verification_table("critical_width_scatter_summary", scatter_summary(banks, error_scale), summary_out)
+    rows = [
+        critical_width_of_bank(read_tables([path]), int(replicates), statistics["peak"], statistics["peak_window"])
+        for path in banks
+    ]
+    table = pd.DataFrame(rows).sort_values(["L", "seed"], ignore_index=True)
+    _verification_table("critical_width_scatter", table, out)
+    summary = scatter_summary(table, float(statistics["w_c_error_scale"]))
+    _verification_table("critical_width_scatter_summary", summary, summary_out)
 
 
 def verification_statistical_accuracy(length: float, piles: int, widths: Sequence[float], seed: int, out: str) -> None:

@@ -332,11 +332,13 @@ rule verification_pile_count:
 
 
 # Is w_c's bootstrap error the error it claims? Independent banks against their own errors.
-rule verification_critical_width_of_bank:
+# A bank's discharges are the expensive half; its w_c is read from them in the summary, so a change
+# of the estimator reruns the summary alone.
+rule verification_critical_width_scatter_bank:
     input:
         kernels=KERNELS,
     output:
-        "results/verification/critical_width_scatter/L{L}_seed{seed}.csv",
+        "results/verification/critical_width_scatter/L{L}_seed{seed}.parquet",
     log:
         "logs/verification/critical_width_scatter_L{L}_seed{seed}.log",
     benchmark:
@@ -348,19 +350,17 @@ rule verification_critical_width_of_bank:
         piles=lambda wc: study_piles("scatter", wc.L),
         seed=lambda wc: int(wc.seed),
         widths=[float(w) for w in WIDTHS],
-        replicates=STATS["bootstrap"],
         physics=PHYSICS,
         deposition=DEPOSITION,
         protocol=DISCHARGE,
-        statistics=STATS,
     script:
-        "../scripts/verification_critical_width_of_bank.py"
+        "../scripts/verification_critical_width_scatter_bank.py"
 
 
 rule verification_critical_width_scatter:
     input:
         expand(
-            "results/verification/critical_width_scatter/L{L}_seed{seed}.csv",
+            "results/verification/critical_width_scatter/L{L}_seed{seed}.parquet",
             L=SCATTER_LENGTHS,
             seed=VERIFY["scatter_seeds"],
         ),
@@ -377,7 +377,8 @@ rule verification_critical_width_scatter:
     benchmark:
         "benchmarks/verification/critical_width_scatter.tsv"
     params:
-        error_scale=STATS["w_c_error_scale"],
+        replicates=STATS["bootstrap"],
+        statistics=STATS,
     script:
         "../scripts/verification_critical_width_scatter.py"
 

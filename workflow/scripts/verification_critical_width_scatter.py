@@ -2,7 +2,5 @@
 from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
-    o = snakemake.output
-    pipeline.verification_critical_width_scatter(
-        list(snakemake.input), snakemake.params.error_scale, o.table, o.summary
-    )
+    o, p = snakemake.output, snakemake.params
+    pipeline.verification_critical_width_scatter(list(snakemake.input), p.replicates, p.statistics, o.table, o.summary)

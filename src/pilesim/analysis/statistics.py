@@ -35,6 +35,25 @@ def cdf_table(discharges: pd.DataFrame) -> pd.DataFrame:
     return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=["L", "w", "s", "F", "realisations"])
 
 
+def sd_standard_error(values: np.ndarray, axis: int = 0) -> np.ndarray:
+    """The delta-method standard error of the sample standard deviation along ``axis`` (NaN ignored):
+    Var(s^2) = (m4 - m2^2 (n - 3) / (n - 1)) / n from the sample's central moments, and se(s) =
+    sqrt(Var(s^2)) / (2 s); 0 where s = 0 (every pile the same), NaN with fewer than two values.
+
+    A function of the sample alone, unlike a bootstrap error: the same piles give the same error
+    whatever the replicate count, and a bootstrap replicate gets its own (its kurtosis, its s)."""
+    values = np.asarray(values, float)
+    n = np.sum(~np.isnan(values), axis=axis)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dev = values - np.nanmean(values, axis=axis, keepdims=True)
+        m2 = np.nanmean(dev**2, axis=axis)
+        m4 = np.nanmean(dev**4, axis=axis)
+        var_s2 = np.maximum((m4 - m2**2 * (n - 3) / (n - 1)) / n, 0.0)
+        s = np.sqrt(m2 * n / (n - 1))
+        se = np.where(s > 0, np.sqrt(var_s2) / (2.0 * s), 0.0)
+    return np.where(n >= 2, se, np.nan)
+
+
 def bootstrap_pile_ids(pile_ids: np.ndarray, replicates: int, seed: int) -> np.ndarray:
     """(replicates, n) resampled pile ids, from a fixed stream."""
     rng = np.random.default_rng(seed)

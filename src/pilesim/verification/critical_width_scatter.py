@@ -29,31 +29,40 @@ from ..params import Params
 from .dt_observables import _discharge_bank
 
 
-def critical_width_of_bank(
+def bank_discharges(
     length: float,
     piles: int,
     seed: int,
     widths,
-    replicates: int = 200,
     params: Params | None = None,
     deposition: DepositionProtocol | None = None,
     protocol: DischargeProtocol | None = None,
-    model: str = fits.PEAK_MODEL,
-    window: float | None = fits.PEAK_WINDOW,
-) -> dict:
-    """One bank of ``piles`` at L from ``seed``, discharged at every width: its w_c with the bootstrap
-    error and interval the statistics stage gives it (NaN w_c where the fit is no w_c)."""
+) -> pd.DataFrame:
+    """One bank of ``piles`` at L from ``seed``, every pile discharged at every width: the discharge
+    rows (the expensive half of the study; its w_c is read from them by :func:`critical_width_of_bank`)."""
     bank = [deposit(float(length), int(seed), params, deposition, pile_id=k) for k in range(int(piles))]
     d, _, error = _discharge_bank(bank, widths, None, protocol or DischargeProtocol())
     if error:
         raise RuntimeError(f"critical width scatter L={length:g} seed={seed}: {error}")
+    return d.assign(seed=int(seed))
+
+
+def critical_width_of_bank(
+    discharges: pd.DataFrame,
+    replicates: int = 200,
+    model: str = fits.PEAK_MODEL,
+    window: float | None = fits.PEAK_WINDOW,
+) -> dict:
+    """One bank's w_c with the bootstrap error and interval the statistics stage gives it (NaN w_c
+    where the fit is no w_c), from its discharges (:func:`bank_discharges`: one L, one seed)."""
+    length, seed = float(discharges["L"].iloc[0]), int(discharges["seed"].iloc[0])
     # the bootstrap's own error: this study measures how much wider the truth is
-    _, _, c = statistics.critical_width_of(d, length, replicates, int(seed), model, window, error_scale=1.0)
+    _, _, c = statistics.critical_width_of(discharges, length, replicates, seed, model, window, error_scale=1.0)
     ok = c.ok
     return {
-        "L": float(length),
-        "seed": int(seed),
-        "piles": int(piles),
+        "L": length,
+        "seed": seed,
+        "piles": int(discharges["pile_id"].nunique()),
         "w_c": c.fit.centre if ok else np.nan,
         "se": c.se if ok else np.nan,
         "lo": c.lo if ok else np.nan,

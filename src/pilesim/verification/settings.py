@@ -46,8 +46,8 @@ class VerificationSettings:
     pile_count_piles: tuple[int, ...] = (16, 8, 4)
     refine_lengths: tuple[float, ...] = (50.0, 75.0)
     refine_piles: tuple[int, ...] = (32, 16)
-    scatter_lengths: tuple[float, ...] = (25.0, 50.0)
-    scatter_piles: tuple[int, ...] = (48, 32)
+    scatter_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
+    scatter_piles: tuple[int, ...] = (48, 32, 24)
     scatter_seeds: tuple[int, ...] = tuple(range(11, 27))
     refine_grids: dict = field(
         default_factory=lambda: {

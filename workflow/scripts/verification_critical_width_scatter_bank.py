@@ -3,15 +3,13 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
-    pipeline.verification_critical_width_of_bank(
+    pipeline.verification_critical_width_scatter_bank(
         p.length,
         p.piles,
         p.seed,
         p.widths,
-        p.replicates,
         p.physics,
         p.deposition,
         p.protocol,
-        p.statistics,
         snakemake.output[0],
     )
