@@ -126,6 +126,12 @@ properties:
         type: number
         minimum: 1
         maximum: 10
+      peak_weights:
+        description: >-
+          what the peak fits weight sigma_h(w) by, the piles' fit and every bootstrap replicate's:
+          bootstrap (the pile bootstrap's error of sigma_h) or delta (the delta-method error from
+          the piles' own moments, which does not move with the replicate count)
+        enum: [bootstrap, delta]
   verification:
     description: the verification target (snakemake verification)
     type: object

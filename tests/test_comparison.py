@@ -201,6 +201,39 @@ def test_widening_the_error_of_w_c_scales_its_interval_and_error_about_the_same_
         fits.critical_width(w, sigma, err, reps, error_scale=0.5)
 
 
+def test_the_delta_method_error_of_a_standard_deviation_is_the_moments_formula_and_the_sampling_spread():
+    # by hand: 30 ones and 70 zeros, m2 = 0.21, m4 = 0.21 (1 - 3 p + 3 p^2) = 0.0777 (p = 0.3),
+    # Var(s^2) = (m4 - m2^2 97/99) / 100, s = sqrt(0.21 * 100/99), se = sqrt(Var(s^2)) / (2 s) = 0.020162
+    x = np.r_[np.ones(30), np.zeros(70)]
+    assert statistics.sd_standard_error(x) == pytest.approx(0.020162, abs=2e-6)
+    # against the spread of s over independent samples: normal (sigma / sqrt(2 n)) and two-valued
+    rng = np.random.default_rng(3)
+    for sample in (rng.normal(0.0, 2.0, (4000, 200)), (rng.random((4000, 200)) < 0.3) * 1.0):
+        spread = np.std(np.std(sample, axis=1, ddof=1), ddof=1)
+        assert np.median(statistics.sd_standard_error(sample, axis=1)) == pytest.approx(spread, rel=0.05)
+    # every value the same: no spread, no error; one value: no standard deviation at all
+    got = statistics.sd_standard_error(np.array([[1.0, 1.0, 1.0], [1.0, np.nan, np.nan]]), axis=1)
+    assert got[0] == 0.0 and np.isnan(got[1])
+
+
+def test_delta_weights_make_the_fitted_w_c_independent_of_the_bootstrap():
+    d = synthetic_discharges()
+    d = d[d["L"] == 50.0]
+    centre = {}
+    for weights in ("bootstrap", "delta"):
+        for replicates, seed in ((200, 1), (400, 1), (200, 9)):
+            _, _, c = statistics.critical_width_of(d, 50.0, replicates, seed, "gaussian", 1.5, weights=weights)
+            assert c.fit.ok
+            centre[weights, replicates, seed] = c.fit.centre
+    delta = {v for (k, *_), v in centre.items() if k == "delta"}
+    bootstrap = {v for (k, *_), v in centre.items() if k == "bootstrap"}
+    assert len(delta) == 1  # the same piles: the same w_c, bit for bit, whatever the bootstrap
+    assert len(bootstrap) == 3  # the bootstrap's weights move it with the replicates drawn
+    assert abs(delta.pop() - 3.0) < 0.15
+    with pytest.raises(ValueError, match="peak weights"):
+        statistics.critical_width_of(d, 50.0, 50, 1, "gaussian", 1.5, weights="equal")
+
+
 def test_pilesim_readme_fills_both_generated_blocks(tmp_path):
     from pilesim import cli
 

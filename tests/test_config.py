@@ -194,6 +194,7 @@ def test_the_same_values_in_another_key_order_resolve_to_the_same_spelling():
         ({"figures": {"fig1": {"outcomes": ["clog", "jam", "collapse"]}}}, "figures.fig1.outcomes", "not among"),
         ({"figures": {"fig1": {"length": 75}}}, "figures.fig1.length", "not among the lengths run"),
         ({"lengths": [10, 10.00001], "piles": {10: 4, 10.00001: 4}}, "lengths", "L10"),
+        ({"statistics": {"peak_weights": "equal"}}, "statistics", "'bootstrap' or 'delta'"),
         # a refinement off the coarse grid's points, or no finer than it
         (
             {"widths": {"min": 1.0, "max": 6.0, "step": 1.0, "refine": {"step": 0.3, "half_width": 1}}},

@@ -29,17 +29,21 @@ from .verification.settings import VerificationSettings
 class StatisticsSettings:
     """Bootstrap replicates and confidence of every interval; the peak model and
     fit window of sigma_h(w); how much wider than its pile bootstrap a w_c(L) interval is
-    (``w_c_error_scale``, measured by the verification study critical_width_scatter)."""
+    (``w_c_error_scale``, measured by the verification study critical_width_scatter); what the
+    peak fits weight sigma_h(w) by (``peak_weights``)."""
 
     bootstrap: int = statistics.BOOTSTRAP_REPLICATES
     confidence: float = statistics.CONFIDENCE
     peak: str = fits.PEAK_MODEL
     peak_window: float | None = fits.PEAK_WINDOW
     w_c_error_scale: float = fits.W_C_ERROR_SCALE
+    peak_weights: str = fits.PEAK_WEIGHTS
 
     def __post_init__(self) -> None:
         if self.peak not in fits.PEAKS:
             raise ValueError(f"peak must be one of {sorted(fits.PEAKS)}, got {self.peak!r}")
+        if self.peak_weights not in ("bootstrap", "delta"):
+            raise ValueError(f"peak_weights must be 'bootstrap' or 'delta', got {self.peak_weights!r}")
         if not (isinstance(self.w_c_error_scale, (int, float)) and self.w_c_error_scale >= 1.0):
             raise ValueError(f"w_c_error_scale must be a number >= 1, got {self.w_c_error_scale!r}")
 

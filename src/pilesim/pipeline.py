@@ -364,11 +364,13 @@ def peaks(
     out_reps: str,
     workers: int = 1,
     error_scale: float = fits.W_C_ERROR_SCALE,
+    weights: str = fits.PEAK_WEIGHTS,
 ) -> None:
     """w_c(L): the peak of sigma_h(w), with a bootstrap interval from the pile-resampled replicates,
-    widened about the estimate by ``error_scale`` (``statistics.w_c_error_scale``; the replicate
-    table holds the widened centres, so w_c(inf) inherits them). ``w_c_bootstrap_se`` keeps the
-    bootstrap's own error.
+    each fit weighted as ``weights`` says (``statistics.peak_weights``:
+    :func:`pilesim.analysis.statistics.fit_weights`), widened about the estimate by ``error_scale``
+    (``statistics.w_c_error_scale``; the replicate table holds the widened centres, so w_c(inf)
+    inherits them). ``w_c_bootstrap_se`` keeps the bootstrap's own error.
 
     The replicates' fits (nearly all of the work) run on ``workers`` processes; the result
     does not depend on how many.
@@ -381,7 +383,7 @@ def peaks(
         t = h[h["L"] == length].sort_values("w")
         w = t["w"].to_numpy()
         r = reps[reps["L"] == length].pivot(index="replicate", columns="w", values="sigma_h_over_L")[w].to_numpy()
-        curves[length] = (w, t["sigma_h_over_L"].to_numpy(), t["sigma_se"].to_numpy(), r)
+        curves[length] = (w, t["sigma_h_over_L"].to_numpy(), statistics.fit_weights(t, weights), r)
     tasks = {length: (w, r, err) for length, (w, _, err, r) in curves.items()}
     centres = fits.bootstrap_centres_in_parallel(tasks, model, window, workers)
     for length, (w, sigma, err, r) in curves.items():
@@ -400,6 +402,7 @@ def peaks(
                 "w_c_se": c.se,
                 "w_c_bootstrap_se": c.bootstrap_se,
                 "error_scale": error_scale,  # as configured; applied where the fit has a centre
+                "weights": weights,
                 "amplitude": f.amplitude,
                 "width": f.width,
                 "base": f.base,
@@ -552,7 +555,13 @@ def verification_critical_width_scatter(
     from .verification.critical_width_scatter import critical_width_of_bank, scatter_summary
 
     rows = [
-        critical_width_of_bank(read_tables([path]), int(replicates), statistics["peak"], statistics["peak_window"])
+        critical_width_of_bank(
+            read_tables([path]),
+            int(replicates),
+            statistics["peak"],
+            statistics["peak_window"],
+            statistics["peak_weights"],
+        )
         for path in banks
     ]
     table = pd.DataFrame(rows).sort_values(["L", "seed"], ignore_index=True)

@@ -70,6 +70,7 @@ rule statistics_peaks:
         window=STATS["peak_window"],
         confidence=STATS["confidence"],
         error_scale=STATS["w_c_error_scale"],
+        weights=STATS["peak_weights"],
     script:
         "../scripts/peaks.py"
 

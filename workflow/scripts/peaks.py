@@ -13,4 +13,5 @@ with pipeline.logged(snakemake.log[0]):
         snakemake.output.replicates,
         snakemake.threads,
         p.error_scale,
+        p.weights,
     )

@@ -26,6 +26,11 @@ PEAK_WINDOW = 1.5  # fit sigma_h(w) within this distance (in d) of its largest p
 #: their w_c in their own errors 2.03 and 1.80, pooled over the 30 dof 1.92 = 1.39^2; README, "The
 #: error of w_c"). Every w_c(L) interval of the package is widened by it, about its estimate
 W_C_ERROR_SCALE = 1.4
+#: What a peak fit weights sigma_h(w) by, the fit of the piles and every bootstrap replicate's alike
+#: (:func:`pilesim.analysis.statistics.fit_weights`): "bootstrap", the pile bootstrap's error of
+#: sigma_h (so the fitted w_c moves with the replicate count and stream); "delta", the delta-method
+#: error of sigma_h from the piles' own moments, which does not
+PEAK_WEIGHTS = "bootstrap"
 
 
 @dataclass

@@ -97,8 +97,9 @@ def height_statistics(
 ) -> tuple[pd.DataFrame, dict[float, np.ndarray]]:
     """<h>/L and sigma_h/L per (L, w) with bootstrap intervals.
 
-    Returns the table and, per L, the bootstrap replicates of sigma_h/L as an
-    array [replicate, width] (the peak fits reuse them).
+    Returns the table and, per L, the bootstrap replicates of sigma_h/L as an array [replicate,
+    width] (the peak fits reuse them). ``sigma_se`` is the bootstrap's error of sigma_h/L,
+    ``sigma_delta_se`` the delta method's from the piles' own moments (:func:`sd_standard_error`).
     """
     rows = []
     sigma_reps: dict[float, np.ndarray] = {}
@@ -112,6 +113,7 @@ def height_statistics(
         mean_b = np.nanmean(hb, axis=1)
         sigma_b = np.nanstd(hb, axis=1, ddof=1) if h.shape[0] > 1 else np.zeros((replicates, h.shape[1]))
         sigma_reps[float(length)] = sigma_b
+        delta_se = sd_standard_error(h, axis=0)
         for k, w in enumerate(widths):
             rows.append(
                 {
@@ -125,6 +127,7 @@ def height_statistics(
                     "sigma_lo": np.quantile(sigma_b[:, k], alpha),
                     "sigma_hi": np.quantile(sigma_b[:, k], 1 - alpha),
                     "sigma_se": float(np.std(sigma_b[:, k], ddof=1)) if replicates > 1 else 0.0,
+                    "sigma_delta_se": float(delta_se[k]),
                 }
             )
     return pd.DataFrame(rows), sigma_reps
@@ -138,19 +141,37 @@ def critical_width_of(
     model: str,
     window,
     error_scale: float | None = None,
+    weights: str | None = None,
+    confidence: float = 0.95,
 ):
     """w_c of one L's discharges as a bank's studies read it: the height table of that L sorted by w
-    (:func:`height_statistics` at 95 %), its sigma_h/L replicates, and the peak fit of sigma_h/L
-    with its bootstrap interval (:func:`pilesim.analysis.fits.critical_width`), widened by
-    ``error_scale`` (None: :data:`pilesim.analysis.fits.W_C_ERROR_SCALE`, as every w_c of the package;
-    1: the pile bootstrap's own, which the scatter study measures)."""
+    (:func:`height_statistics` at ``confidence``), its sigma_h/L replicates, and the peak fit of sigma_h/L
+    with its bootstrap interval (:func:`pilesim.analysis.fits.critical_width`), weighted by
+    ``weights`` (None: :data:`pilesim.analysis.fits.PEAK_WEIGHTS`) and widened by ``error_scale``
+    (None: :data:`pilesim.analysis.fits.W_C_ERROR_SCALE`, as every w_c of the package; 1: the pile
+    bootstrap's own, which the scatter study measures)."""
     from . import fits
 
     error_scale = fits.W_C_ERROR_SCALE if error_scale is None else error_scale
-    table, reps = height_statistics(discharges, replicates, 0.95, seed)
-    table = table.sort_values("w")
+    table, reps = height_statistics(discharges, replicates, confidence, seed)
+    table = table.sort_values("w")  # as the replicates' columns (the widths of height_matrix)
     sigma_reps = reps[float(length)]
+    err = fit_weights(table, weights)
     c = fits.critical_width(
-        table["w"], table["sigma_h_over_L"], table["sigma_se"], sigma_reps, model, window, error_scale=error_scale
+        table["w"], table["sigma_h_over_L"], err, sigma_reps, model, window, confidence, error_scale=error_scale
     )
     return table, sigma_reps, c
+
+
+def fit_weights(table: pd.DataFrame, weights: str | None = None) -> np.ndarray:
+    """The errors of sigma_h/L that the peak fits of one L weight by (``table``: that L's rows of
+    :func:`height_statistics`): ``"bootstrap"``, the bootstrap's (``sigma_se``); ``"delta"``, the
+    delta method's (``sigma_delta_se``). None: :data:`pilesim.analysis.fits.PEAK_WEIGHTS`."""
+    from . import fits
+
+    weights = fits.PEAK_WEIGHTS if weights is None else weights
+    if weights == "bootstrap":
+        return table["sigma_se"].to_numpy(float)
+    if weights == "delta":
+        return table["sigma_delta_se"].to_numpy(float)
+    raise ValueError(f"unknown peak weights {weights!r}; choose 'bootstrap' or 'delta'")

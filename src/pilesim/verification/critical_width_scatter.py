@@ -52,12 +52,15 @@ def critical_width_of_bank(
     replicates: int = 200,
     model: str = fits.PEAK_MODEL,
     window: float | None = fits.PEAK_WINDOW,
+    weights: str | None = None,
 ) -> dict:
     """One bank's w_c with the bootstrap error and interval the statistics stage gives it (NaN w_c
     where the fit is no w_c), from its discharges (:func:`bank_discharges`: one L, one seed)."""
     length, seed = float(discharges["L"].iloc[0]), int(discharges["seed"].iloc[0])
     # the bootstrap's own error: this study measures how much wider the truth is
-    _, _, c = statistics.critical_width_of(discharges, length, replicates, seed, model, window, error_scale=1.0)
+    _, _, c = statistics.critical_width_of(
+        discharges, length, replicates, seed, model, window, error_scale=1.0, weights=weights
+    )
     ok = c.ok
     return {
         "L": length,

@@ -68,17 +68,8 @@ def refinement_study(
             widths = grid_widths(grid, table, length)
             _discharge_at(bank, widths, protocol, done)
             d = pd.DataFrame([r for w in widths for r in done[w][0]])
-            heights, reps = statistics.height_statistics(d, replicates, confidence, seed)
-            heights = heights.sort_values("w")
-            c = fits.critical_width(
-                heights["w"],
-                heights["sigma_h_over_L"],
-                heights["sigma_se"],
-                reps[length],
-                model,
-                window,
-                confidence,
-                error_scale=fits.W_C_ERROR_SCALE,
+            heights, _, c = statistics.critical_width_of(
+                d, length, replicates, seed, model, window, confidence=confidence
             )
             rows.append(
                 {
