@@ -122,10 +122,13 @@ properties:
       w_c_error_scale:
         description: >-
           every w_c(L) interval widened about its estimate by this factor over the pile bootstrap's
-          (1 = the bootstrap as it is); measured by the verification study critical_width_scatter
-        type: number
-        minimum: 1
-        maximum: 10
+          (1 = the bootstrap as it is): one number, or one per L (an L not listed takes the nearest
+          listed L's); measured by the verification study critical_width_scatter
+        oneOf:
+          - {type: number, minimum: 1, maximum: 10}
+          - type: object
+            minProperties: 1
+            additionalProperties: {type: number, minimum: 1, maximum: 10}
       peak_weights:
         description: >-
           what the peak fits weight sigma_h(w) by, the piles' fit and every bootstrap replicate's:

@@ -201,6 +201,22 @@ def test_widening_the_error_of_w_c_scales_its_interval_and_error_about_the_same_
         fits.critical_width(w, sigma, err, reps, error_scale=0.5)
 
 
+def test_an_error_scale_per_length_is_read_at_the_nearest_listed_length():
+    scale = {25.0: 1.2, "75": 2.0}  # keys as a configuration spells them: numbers or text
+    assert [fits.error_scale_at(scale, x) for x in (10, 25, 49.9, 50, 60, 100, 125)] == [
+        1.2,
+        1.2,
+        1.2,
+        2.0,  # as near to 25 as to 75: the larger L's, the wider
+        2.0,
+        2.0,
+        2.0,
+    ]
+    assert fits.error_scale_at(1.5, 100) == 1.5
+    with pytest.raises(ValueError, match="at least one L"):
+        fits.error_scale_at({}, 50)
+
+
 def test_the_delta_method_error_of_a_standard_deviation_is_the_moments_formula_and_the_sampling_spread():
     # by hand: 30 ones and 70 zeros, m2 = 0.21, m4 = 0.21 (1 - 3 p + 3 p^2) = 0.0777 (p = 0.3),
     # Var(s^2) = (m4 - m2^2 97/99) / 100, s = sqrt(0.21 * 100/99), se = sqrt(Var(s^2)) / (2 s) = 0.020162
@@ -232,6 +248,15 @@ def test_delta_weights_make_the_fitted_w_c_independent_of_the_bootstrap():
     assert abs(delta.pop() - 3.0) < 0.15
     with pytest.raises(ValueError, match="peak weights"):
         statistics.critical_width_of(d, 50.0, 50, 1, "gaussian", 1.5, weights="equal")
+
+
+def test_the_summary_names_each_widening_with_its_lengths():
+    from pilesim.pipeline import widening_note
+
+    per_l = pd.DataFrame({"error_scale": [1.4, 1.4, 2.1, 2.1]}, index=pd.Index([25.0, 50.0, 75.0, 100.0], name="L"))
+    assert "widened 1.4x at L = 25, 50, 2.1x at L = 75, 100 about each estimate" in widening_note(per_l)
+    assert "widened 1.4x about" in widening_note(per_l.assign(error_scale=1.4))
+    assert widening_note(per_l.assign(error_scale=1.0)) == ""
 
 
 def test_pilesim_readme_fills_both_generated_blocks(tmp_path):

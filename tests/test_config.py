@@ -100,14 +100,15 @@ def test_every_default_has_one_source():
     import dataclasses
 
     from pilesim import DepositionProtocol, DischargeProtocol, Params
-    from pilesim.config import FIGURES, StatisticsSettings, resolve
+    from pilesim.config import FIGURES, StatisticsSettings, _plain, resolve
     from pilesim.verification.settings import VerificationSettings
 
     r = resolve(_config())
     assert r["params"] == dict(sorted(Params().to_dict().items()))
     assert r["deposition"]["equilibrium"] == dict(sorted(dataclasses.asdict(DepositionProtocol().equilibrium).items()))
     assert r["discharge"]["detect_arch"] is DischargeProtocol().detect_arch is True
-    assert r["statistics"] == dict(sorted(dataclasses.asdict(StatisticsSettings()).items()))
+    # the resolved spelling writes a mapping's keys as text (w_c_error_scale per L)
+    assert r["statistics"] == _plain(dataclasses.asdict(StatisticsSettings()))
     assert r["verification"]["widths"] == list(VerificationSettings().widths)
     assert set(r["figures"]) == set(FIGURES)
 
@@ -195,6 +196,8 @@ def test_the_same_values_in_another_key_order_resolve_to_the_same_spelling():
         ({"figures": {"fig1": {"length": 75}}}, "figures.fig1.length", "not among the lengths run"),
         ({"lengths": [10, 10.00001], "piles": {10: 4, 10.00001: 4}}, "lengths", "L10"),
         ({"statistics": {"peak_weights": "equal"}}, "statistics", "'bootstrap' or 'delta'"),
+        ({"statistics": {"w_c_error_scale": {25: 0.9}}}, "statistics", "one per L"),
+        ({"statistics": {"w_c_error_scale": {"big": 2.0}}}, "statistics", "positive number"),
         # a refinement off the coarse grid's points, or no finer than it
         (
             {"widths": {"min": 1.0, "max": 6.0, "step": 1.0, "refine": {"step": 0.3, "half_width": 1}}},
@@ -268,7 +271,7 @@ def test_config_readme_describes_every_key_with_the_package_default():
 
     import yaml
 
-    from pilesim.config import resolve
+    from pilesim.config import _plain, resolve
 
     text = (Path(__file__).resolve().parents[1] / "config" / "README.md").read_text()
     rows = {}
@@ -280,7 +283,7 @@ def test_config_readme_describes_every_key_with_the_package_default():
 
     def leaves(d, prefix=""):
         for k, v in d.items():
-            if isinstance(v, dict) and k not in ("style", "piles", "refine_grids"):
+            if isinstance(v, dict) and k not in ("style", "piles", "refine_grids", "w_c_error_scale"):
                 yield from leaves(v, f"{prefix}{k}.")
             else:
                 yield f"{prefix}{k}", v
@@ -297,7 +300,8 @@ def test_config_readme_describes_every_key_with_the_package_default():
         ):
             continue
         assert key in rows, f"config/README.md does not describe {key}"
-        assert yaml.safe_load(rows[key]) == value, f"{key}: README says {rows[key]}, the package {value!r}"
+        # _plain: a mapping's keys as the resolved configuration spells them (text)
+        assert _plain(yaml.safe_load(rows[key])) == value, f"{key}: README says {rows[key]}, the package {value!r}"
 
 
 def test_the_time_step_study_needs_one_pile_count_per_length():

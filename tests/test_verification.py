@@ -309,6 +309,9 @@ def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors(
         0.3173, abs=1e-4
     )
     assert widened["chi2_per_dof"] == pytest.approx(2.0)  # the bootstrap's own errors, unchanged
+    # one scale per L: L = 50 takes the nearest listed L's (75 here, 2.0), so chi^2/dof = 2 / 4
+    per_l = scatter_summary(banks, error_scale={25: 1.0, 75: 2.0}).iloc[0]
+    assert per_l["error_scale"] == 2.0 and per_l["chi2_per_dof_widened"] == pytest.approx(0.5)
     # banks that agree exactly have no scatter, whatever their errors
     same = scatter_summary(banks.assign(w_c=[3.0, 3.0, 3.0], se=[0.1, 0.2, 0.3])).iloc[0]
     assert same["chi2_per_dof"] == 0.0 and same["p"] == pytest.approx(1.0)

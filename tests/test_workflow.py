@@ -65,7 +65,7 @@ def test_full_run_makes_all_five_figures_and_the_summary(project):
     # every w_c(L) interval widened by statistics.w_c_error_scale (the package default) about its
     # estimate; the bootstrap's own error kept beside it, and the summary says so
     peaks = pd.read_parquet(project / "results" / "statistics" / "peaks.parquet")
-    assert (peaks["error_scale"] == 1.4).all() and (peaks["weights"] == "bootstrap").all()
+    assert (peaks["error_scale"] == 1.4).all() and (peaks["weights"] == "delta").all()
     fitted = peaks[np.isfinite(peaks["w_c"]) & np.isfinite(peaks["w_c_se"])]
     assert np.allclose(fitted["w_c_se"], 1.4 * fitted["w_c_bootstrap_se"])
     assert "widened 1.4x" in (project / "results" / "summary.md").read_text()

@@ -36,7 +36,7 @@ class StatisticsSettings:
     confidence: float = statistics.CONFIDENCE
     peak: str = fits.PEAK_MODEL
     peak_window: float | None = fits.PEAK_WINDOW
-    w_c_error_scale: float = fits.W_C_ERROR_SCALE
+    w_c_error_scale: float | dict = dataclasses.field(default_factory=lambda: dict(fits.W_C_ERROR_SCALE))
     peak_weights: str = fits.PEAK_WEIGHTS
 
     def __post_init__(self) -> None:
@@ -44,8 +44,21 @@ class StatisticsSettings:
             raise ValueError(f"peak must be one of {sorted(fits.PEAKS)}, got {self.peak!r}")
         if self.peak_weights not in ("bootstrap", "delta"):
             raise ValueError(f"peak_weights must be 'bootstrap' or 'delta', got {self.peak_weights!r}")
-        if not (isinstance(self.w_c_error_scale, (int, float)) and self.w_c_error_scale >= 1.0):
-            raise ValueError(f"w_c_error_scale must be a number >= 1, got {self.w_c_error_scale!r}")
+        scale = self.w_c_error_scale
+        values = list(scale.values()) if isinstance(scale, dict) else [scale]
+        if not values or not all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 1.0 for v in values):
+            raise ValueError(f"w_c_error_scale must be a number >= 1 or one per L, got {scale!r}")
+        if isinstance(scale, dict) and not all(_positive_number(k) for k in scale):
+            raise ValueError(
+                f"w_c_error_scale: every key must be an L (a positive number), got {sorted(map(str, scale))}"
+            )
+
+
+def _positive_number(text) -> bool:
+    try:
+        return math.isfinite(float(text)) and float(text) > 0
+    except (TypeError, ValueError):
+        return False
 
 
 FIG1_OUTCOMES = ("clog", "collapse")

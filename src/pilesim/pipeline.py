@@ -363,13 +363,13 @@ def peaks(
     out: str,
     out_reps: str,
     workers: int = 1,
-    error_scale: float = fits.W_C_ERROR_SCALE,
+    error_scale: float | dict = fits.W_C_ERROR_SCALE,
     weights: str = fits.PEAK_WEIGHTS,
 ) -> None:
     """w_c(L): the peak of sigma_h(w), with a bootstrap interval from the pile-resampled replicates,
     each fit weighted as ``weights`` says (``statistics.peak_weights``:
     :func:`pilesim.analysis.statistics.fit_weights`), widened about the estimate by ``error_scale``
-    (``statistics.w_c_error_scale``; the replicate table holds the widened centres, so w_c(inf)
+    (``statistics.w_c_error_scale``, a number or one per L; the replicate table holds the widened centres, so w_c(inf)
     inherits them). ``w_c_bootstrap_se`` keeps the bootstrap's own error.
 
     The replicates' fits (nearly all of the work) run on ``workers`` processes; the result
@@ -387,9 +387,8 @@ def peaks(
     tasks = {length: (w, r, err) for length, (w, _, err, r) in curves.items()}
     centres = fits.bootstrap_centres_in_parallel(tasks, model, window, workers)
     for length, (w, sigma, err, r) in curves.items():
-        c = fits.critical_width(
-            w, sigma, err, r, model, window, confidence, centres=centres[length], error_scale=error_scale
-        )
+        scale = fits.error_scale_at(error_scale, length)
+        c = fits.critical_width(w, sigma, err, r, model, window, confidence, centres=centres[length], error_scale=scale)
         f = c.fit
         rows.append(
             {
@@ -401,7 +400,7 @@ def peaks(
                 "w_c_hi": c.hi,
                 "w_c_se": c.se,
                 "w_c_bootstrap_se": c.bootstrap_se,
-                "error_scale": error_scale,  # as configured; applied where the fit has a centre
+                "error_scale": scale,  # as configured for this L; applied where the fit has a centre
                 "weights": weights,
                 "amplitude": f.amplitude,
                 "width": f.width,
@@ -497,15 +496,25 @@ def summary(bank_tables: Sequence[str], peak_table: str, critical_json: str, out
         lines.append("")
         lines.append("w_c(∞): not extrapolated (fewer than two lengths with a fitted peak).")
     lines.append("")
-    scale = float(p["error_scale"].max()) if "error_scale" in p and len(p) else 1.0
-    widened = (
-        f", those of w_c widened {scale:g}x about each estimate (statistics.w_c_error_scale: independent banks "
-        "scatter that much more than their pile bootstrap says)"
-        if scale > 1.0
-        else ""
-    )
-    lines.append(f"Intervals: {100 * crit['confidence']:.0f} % bootstrap over piles{widened}.")
+    lines.append(f"Intervals: {100 * crit['confidence']:.0f} % bootstrap over piles{widening_note(p)}.")
     write_text("\n".join(lines) + "\n", out_md)
+
+
+def widening_note(peaks: pd.DataFrame) -> str:
+    """How the summary says w_c's intervals were widened (``peaks`` indexed by L, with the
+    ``error_scale`` each L got): one factor, or each factor with its L; empty if none widened."""
+    scales = sorted({float(s) for s in peaks["error_scale"]}) if "error_scale" in peaks and len(peaks) else [1.0]
+    if max(scales) <= 1.0:
+        return ""
+    if len(scales) == 1:
+        how = f"{scales[0]:g}x"
+    else:
+        at = {s: ", ".join(f"{x:g}" for x in peaks.index[peaks["error_scale"] == s]) for s in scales}
+        how = ", ".join(f"{s:g}x at L = {at[s]}" for s in scales)
+    return (
+        f", those of w_c widened {how} about each estimate (statistics.w_c_error_scale: independent banks "
+        "scatter that much more than their pile bootstrap says)"
+    )
 
 
 # ---------------------------------------------------------------------- verification: one function per rule
@@ -546,27 +555,33 @@ def verification_critical_width_scatter_bank(
     write_table(d, out)
 
 
+def _bank_critical_width(path: str, replicates: int, statistics: dict) -> dict:
+    from .verification.critical_width_scatter import critical_width_of_bank
+
+    return critical_width_of_bank(
+        read_tables([path]), int(replicates), statistics["peak"], statistics["peak_window"], statistics["peak_weights"]
+    )
+
+
 def verification_critical_width_scatter(
-    banks: Sequence[str], replicates: int, statistics: dict, out: str, summary_out: str
+    banks: Sequence[str], replicates: int, statistics: dict, out: str, summary_out: str, workers: int = 1
 ) -> None:
     """Each bank's w_c with its bootstrap error (as the statistics stage reads a bank), and their scatter
     against those errors, as they are and widened by ``statistics.w_c_error_scale``. The w_c are read
-    here, from the stored discharges, so a change of the estimator reruns this step alone."""
-    from .verification.critical_width_scatter import critical_width_of_bank, scatter_summary
+    here, from the stored discharges, so a change of the estimator reruns this step alone; the banks
+    on ``workers`` processes (each bank's w_c depends on that bank alone: the same for any count)."""
+    from .verification.critical_width_scatter import scatter_summary
 
-    rows = [
-        critical_width_of_bank(
-            read_tables([path]),
-            int(replicates),
-            statistics["peak"],
-            statistics["peak_window"],
-            statistics["peak_weights"],
-        )
-        for path in banks
-    ]
+    if workers <= 1:
+        rows = [_bank_critical_width(path, replicates, statistics) for path in banks]
+    else:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            rows = list(pool.map(_bank_critical_width, banks, [replicates] * len(banks), [statistics] * len(banks)))
     table = pd.DataFrame(rows).sort_values(["L", "seed"], ignore_index=True)
     _verification_table("critical_width_scatter", table, out)
-    summary = scatter_summary(table, float(statistics["w_c_error_scale"]))
+    summary = scatter_summary(table, statistics["w_c_error_scale"])
     _verification_table("critical_width_scatter_summary", summary, summary_out)
 
 

@@ -376,6 +376,8 @@ rule verification_critical_width_scatter:
         "logs/verification/critical_width_scatter.log",
     benchmark:
         "benchmarks/verification/critical_width_scatter.tsv"
+    # the banks' bootstrap fits are independent: up to 4 cores, capped by --cores
+    threads: 4
     params:
         replicates=STATS["bootstrap"],
         statistics=STATS,

@@ -3,4 +3,6 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     o, p = snakemake.output, snakemake.params
-    pipeline.verification_critical_width_scatter(list(snakemake.input), p.replicates, p.statistics, o.table, o.summary)
+    pipeline.verification_critical_width_scatter(
+        list(snakemake.input), p.replicates, p.statistics, o.table, o.summary, snakemake.threads
+    )

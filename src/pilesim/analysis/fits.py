@@ -20,17 +20,33 @@ def lorentzian(w, amplitude, centre, width, base):
 PEAKS = {"gaussian": gaussian, "lorentzian": lorentzian}
 PEAK_MODEL = "gaussian"
 PEAK_WINDOW = 1.5  # fit sigma_h(w) within this distance (in d) of its largest point
-#: How much wider than its pile bootstrap the error of a w_c(L) is, measured: independent banks of the
-#: default study's sizes scatter that much more than their own bootstrap errors say (the verification
-#: study critical_width_scatter, 16 banks of 48 piles at L = 25 and 16 of 32 at L = 50: chi^2/dof of
-#: their w_c in their own errors 2.03 and 1.80, pooled over the 30 dof 1.92 = 1.39^2; README, "The
-#: error of w_c"). Every w_c(L) interval of the package is widened by it, about its estimate
-W_C_ERROR_SCALE = 1.4
+#: How much wider than its pile bootstrap the error of a w_c(L) is, per L, measured: independent banks of
+#: the default study's sizes scatter that much more than their own bootstrap errors say (the verification
+#: study critical_width_scatter, 16 banks each of 48, 32 and 24 piles at L = 25, 50 and 75, delta
+#: weights: chi^2/dof of their w_c in their own errors 1.94, 1.65 and 4.55; README, "The error of w_c").
+#: L = 25 and 50 pooled give 1.80 = 1.34^2, kept at 1.4; L = 75 2.13. Every w_c(L) interval of the
+#: package is widened by the scale of the nearest L listed (:func:`error_scale_at`), about its estimate:
+#: L = 100 and 125, not measured, take L = 75's
+W_C_ERROR_SCALE = {25.0: 1.4, 50.0: 1.4, 75.0: 2.1}
+
+
+def error_scale_at(scale, length: float) -> float:
+    """The widening of w_c(L)'s error at ``length``: ``scale`` itself if it is a number, else the value of
+    the nearest L among its keys (of two as near, the larger L's)."""
+    if not isinstance(scale, dict):
+        return float(scale)
+    if not scale:
+        raise ValueError("an error scale per L needs at least one L")
+    keys = sorted(float(k) for k in scale)
+    nearest = min(keys, key=lambda k: (abs(k - float(length)), -k))
+    return float({float(k): v for k, v in scale.items()}[nearest])
+
+
 #: What a peak fit weights sigma_h(w) by, the fit of the piles and every bootstrap replicate's alike
 #: (:func:`pilesim.analysis.statistics.fit_weights`): "bootstrap", the pile bootstrap's error of
 #: sigma_h (so the fitted w_c moves with the replicate count and stream); "delta", the delta-method
 #: error of sigma_h from the piles' own moments, which does not
-PEAK_WEIGHTS = "bootstrap"
+PEAK_WEIGHTS = "delta"
 
 
 @dataclass

@@ -140,7 +140,7 @@ def critical_width_of(
     seed: int,
     model: str,
     window,
-    error_scale: float | None = None,
+    error_scale: float | dict | None = None,
     weights: str | None = None,
     confidence: float = 0.95,
 ):
@@ -148,11 +148,12 @@ def critical_width_of(
     (:func:`height_statistics` at ``confidence``), its sigma_h/L replicates, and the peak fit of sigma_h/L
     with its bootstrap interval (:func:`pilesim.analysis.fits.critical_width`), weighted by
     ``weights`` (None: :data:`pilesim.analysis.fits.PEAK_WEIGHTS`) and widened by ``error_scale``
-    (None: :data:`pilesim.analysis.fits.W_C_ERROR_SCALE`, as every w_c of the package; 1: the pile
+    (a number, or one per L read by :func:`pilesim.analysis.fits.error_scale_at`; None:
+    :data:`pilesim.analysis.fits.W_C_ERROR_SCALE`, as every w_c of the package; 1: the pile
     bootstrap's own, which the scatter study measures)."""
     from . import fits
 
-    error_scale = fits.W_C_ERROR_SCALE if error_scale is None else error_scale
+    error_scale = fits.error_scale_at(fits.W_C_ERROR_SCALE if error_scale is None else error_scale, length)
     table, reps = height_statistics(discharges, replicates, confidence, seed)
     table = table.sort_values("w")  # as the replicates' columns (the widths of height_matrix)
     sigma_reps = reps[float(length)]
@@ -173,5 +174,10 @@ def fit_weights(table: pd.DataFrame, weights: str | None = None) -> np.ndarray:
     if weights == "bootstrap":
         return table["sigma_se"].to_numpy(float)
     if weights == "delta":
+        if "sigma_delta_se" not in table:
+            raise ValueError(
+                "the heights table has no sigma_delta_se column (written by an older pilesim): rerun it "
+                "(snakemake --forcerun statistics_heights) or set statistics.peak_weights: bootstrap"
+            )
         return table["sigma_delta_se"].to_numpy(float)
     raise ValueError(f"unknown peak weights {weights!r}; choose 'bootstrap' or 'delta'")

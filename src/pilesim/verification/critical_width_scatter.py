@@ -74,11 +74,12 @@ def critical_width_of_bank(
     }
 
 
-def scatter_summary(banks: pd.DataFrame, error_scale: float = 1.0) -> pd.DataFrame:
+def scatter_summary(banks: pd.DataFrame, error_scale: float | dict = 1.0) -> pd.DataFrame:
     """Per L: banks, banks with a w_c, the mean and standard deviation of their w_c, the median and
     rms of their bootstrap errors, chi^2/dof of the scatter in those errors with its p-value, the
     standard deviation over the median error (what ``statistics.w_c_error_scale`` should be), and
-    chi^2/dof with its p once every error is widened by ``error_scale`` (near 1 if that scale is right)."""
+    chi^2/dof with its p once every error is widened by ``error_scale`` (a number, or one per L:
+    :func:`pilesim.analysis.fits.error_scale_at`; near 1 if that scale is right)."""
     from scipy.stats import chi2
 
     out = []
@@ -88,7 +89,8 @@ def scatter_summary(banks: pd.DataFrame, error_scale: float = 1.0) -> pd.DataFra
         wc, se = good["w_c"].to_numpy(float), good["se"].to_numpy(float)
         sd = float(np.std(wc, ddof=1)) if n > 1 else np.nan
         stat = float(np.sum(((wc - wc.mean()) / se) ** 2)) if n > 1 else np.nan
-        widened = stat / error_scale**2
+        scale = fits.error_scale_at(error_scale, length)
+        widened = stat / scale**2
         out.append(
             {
                 "L": float(length),
@@ -101,7 +103,7 @@ def scatter_summary(banks: pd.DataFrame, error_scale: float = 1.0) -> pd.DataFra
                 "chi2_per_dof": stat / (n - 1) if n > 1 else np.nan,
                 "p": float(chi2.sf(stat, n - 1)) if n > 1 else np.nan,
                 "sd_over_median_se": sd / float(np.median(se)) if n > 1 else np.nan,
-                "error_scale": float(error_scale),
+                "error_scale": scale,
                 "chi2_per_dof_widened": widened / (n - 1) if n > 1 else np.nan,
                 "p_widened": float(chi2.sf(widened, n - 1)) if n > 1 else np.nan,
             }
