@@ -37,9 +37,8 @@ def error_scale_at(scale, length: float) -> float:
         return float(scale)
     if not scale:
         raise ValueError("an error scale per L needs at least one L")
-    keys = sorted(float(k) for k in scale)
-    nearest = min(keys, key=lambda k: (abs(k - float(length)), -k))
-    return float({float(k): v for k, v in scale.items()}[nearest])
+    by_length = {float(k): float(v) for k, v in scale.items()}
+    return by_length[min(by_length, key=lambda k: (abs(k - float(length)), -k))]
 
 
 #: What a peak fit weights sigma_h(w) by, the fit of the piles and every bootstrap replicate's alike
