@@ -96,14 +96,41 @@ def test_a_discharge_that_stops_when_its_answer_is_known_agrees_with_the_strict_
 
 
 def test_the_stop_rule_study_measures_the_candidate_inside_the_strict_run():
-    from pilesim.verification.stop_rule import stop_rule_study, summary
+    from pilesim.verification.stop_rule import bound_by_length, stop_rule_study, summary
 
     t = stop_rule_study([12.0], [0.0, 3.0], piles=1, seed=3, margins=(3.0,))
     assert len(t) == 2 and (t["steps_early"] <= t["steps_strict"]).all()
     no_hole = t[t["w"] == 0.0].iloc[0]
     assert no_hole["s_early"] == no_hole["s_strict"] == 0 and no_hole["saving"] >= 0
+    # a bank pile is at rest to 1e-6 d: with no hole its answer is known before the first step
+    assert no_hole["steps_known"] == 0 and no_hole["known_saving"] == 1.0
+    assert (t["steps_known"] <= t["steps_strict"]).all() and (t["grain_steps_known"] <= t["grain_steps_strict"]).all()
     s = summary(t)
-    assert list(s.columns) == ["margin", "discharges", "same_s", "h_within_1e-3", "worst_h_gap", "step_saving"]
+    assert list(s.columns) == [
+        "margin",
+        "discharges",
+        "same_s",
+        "h_within_1e-3",
+        "worst_h_gap",
+        "step_saving",
+        "known_step_saving",
+        "known_grain_step_saving",
+    ]
+    b = bound_by_length(t)
+    assert list(b["L"]) == [12.0, "all"] and list(b["discharges"]) == [2, 2]
+
+
+def test_the_answer_is_known_from_the_first_check_after_which_s_and_h_never_move():
+    from pilesim.verification.stop_rule import answer_known
+
+    # (steps, grains, s, h): s reaches 2 at step 200 with h within 1e-3 of the final 3.0 from then on
+    trace = [(0, 10, 0, 5.0), (100, 10, 1, 4.0), (200, 9, 2, 3.0005), (300, 9, 2, 3.0)]
+    assert answer_known(trace, 2, 3.0, 400, 9) == (200, 2000.0, 3800.0)
+    # an h that leaves the answer and comes back is not known until it is back for good
+    trace = [(0, 5, 2, 3.0), (100, 5, 2, 3.5), (200, 5, 2, 3.0)]
+    assert answer_known(trace, 2, 3.0, 300, 5)[0] == 200
+    # an answer that changes at the very end (the last grain out during the final stretch)
+    assert answer_known([(0, 5, 0, 3.0), (100, 5, 0, 3.0)], 1, 3.0, 150, 4) == (150, 750.0, 750.0)
 
 
 def test_an_unknown_stop_rule_is_refused():

@@ -249,6 +249,8 @@ def test_verification_target_writes_its_tables_and_figures(project):
     stop = pd.read_csv(out / "stop_rule.csv")
     assert len(stop) == 6 and set(stop["w"]) == {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}
     assert (stop["steps_early"] <= stop["steps_strict"]).all()
+    assert (stop["steps_known"] <= stop["steps_strict"]).all()
+    assert "known_grain_step_saving" in (out / "stop_rule_bound.csv").read_text()
 
 
 def test_report_has_the_figures_the_summary_and_the_configuration(project):

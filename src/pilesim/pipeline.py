@@ -643,12 +643,14 @@ def verification_stop_rule(
     protocol: dict,
     out: str,
     summary_out: str,
+    bound_out: str,
 ) -> None:
-    from .verification.stop_rule import stop_rule_study, summary
+    from .verification.stop_rule import bound_by_length, stop_rule_study, summary
 
     table = stop_rule_study(lengths, widths, int(piles), int(seed), tuple(margins), make_discharge(protocol))
     write_csv(table, out)
     _verification_table("stop_rule_summary", summary(table), summary_out)
+    _verification_table("stop_rule_bound", bound_by_length(table), bound_out)
 
 
 def verification_dt_observables_length(

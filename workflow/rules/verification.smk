@@ -108,6 +108,9 @@ rule verification_stop_rule:
         summary=report(
             "results/verification/stop_rule_summary.csv", category="Verification"
         ),
+        bound=report(
+            "results/verification/stop_rule_bound.csv", category="Verification"
+        ),
     log:
         "logs/verification/stop_rule.log",
     benchmark:

@@ -6,6 +6,10 @@ row, even while the far flanks still creep -- if that is true. This study runs e
 the strict criteria while evaluating the candidate rule at every check (the hook of
 ``discharge``: the trajectory is the same), and compares s and h at the moment the candidate rule
 would have stopped with the strict answer, with the steps it would have saved.
+
+It also measures what no stop rule can beat: the first check from which s and h (within
+``H_TOLERANCE``) stay at the strict answer to the end (``steps_known``). A rule that knew the future
+would stop there; the steps after it are the most any rule, this one or another, could save.
 """
 
 from __future__ import annotations
@@ -15,6 +19,22 @@ import pandas as pd
 from ..deposition import deposit
 from ..discharge import DischargeProtocol, centre_height, discharge
 from ..equilibrium import at_rest_near_centre
+
+#: h counts as the strict answer within this many d (the issue's proof criterion)
+H_TOLERANCE = 1e-3
+
+
+def answer_known(trace, s_final: int, h_final: float, steps_final: int, n_final: int) -> tuple[int, float, float]:
+    """From a trace of checks ``(steps_done, grains, s, h)`` (the start first): the step of the first
+    check from which s equals ``s_final`` and h is within ``H_TOLERANCE`` of ``h_final`` at every
+    later check and at the end; with the grain-steps (steps times the grains present, the cost)
+    before it and in the whole run."""
+    points = [(t[0], t[1], t[2], t[3]) for t in trace] + [(steps_final, n_final, s_final, h_final)]
+    first = len(points) - 1
+    while first > 0 and points[first - 1][2] == s_final and abs(points[first - 1][3] - h_final) <= H_TOLERANCE:
+        first -= 1
+    cost = [(b[0] - a[0]) * a[1] for a, b in zip(points[:-1], points[1:])]
+    return min(points[first][0], steps_final), float(sum(cost[:first])), float(sum(cost))
 
 
 def stop_rule_study(
@@ -33,9 +53,13 @@ def stop_rule_study(
                 def record(sim, floor, w=w, trace=trace):
                     pos, d = sim.positions, sim.diameters
                     known = [at_rest_near_centre(sim, 0.5 * w + m, crit) for m in margins]
-                    trace.append((sim.steps_done, sim.left_through_hole, centre_height(pos[:, 0], pos[:, 1], d), known))
+                    h = centre_height(pos[:, 0], pos[:, 1], d)
+                    trace.append((sim.steps_done, sim.left_through_hole, h, known, sim.n))
 
                 r = discharge(pile, float(w), protocol=protocol, on_check=record)
+                known_at, cost_known, cost = answer_known(
+                    [(t[0], t[4], t[1], t[2]) for t in trace], r.avalanche_size, r.centre_height, r.steps, len(r.grains)
+                )
                 for k, margin in enumerate(margins):
                     stop = None
                     for a in range(crit.confirmations, len(trace)):  # trace[0] is the start
@@ -57,17 +81,23 @@ def stop_rule_study(
                             "s_early": stop[1],
                             "h_early": stop[2],
                             "steps_early": min(stop[0], r.steps),
+                            "steps_known": known_at,
+                            "grain_steps_known": cost_known,
+                            "grain_steps_strict": cost,
                         }
                     )
     t = pd.DataFrame(rows)
     t["same_s"] = t["s_early"] == t["s_strict"]
     t["h_gap"] = (t["h_early"] - t["h_strict"]).abs()
     t["saving"] = 1.0 - t["steps_early"] / t["steps_strict"]
+    t["known_saving"] = 1.0 - t["steps_known"] / t["steps_strict"]
     return t
 
 
 def summary(table: pd.DataFrame) -> pd.DataFrame:
-    """Per margin: discharges, how many have identical s and h within 1e-3, the worst h gap, the step saving."""
+    """Per margin: discharges, how many have identical s and h within 1e-3, the worst h gap, the step
+    saving; and, the same on every row (it depends on no margin), the saving of a rule that stopped
+    as soon as the answer was final, in steps and in grain-steps: what no stop rule can beat."""
     out = []
     for margin, g in table.groupby("margin"):
         out.append(
@@ -78,6 +108,26 @@ def summary(table: pd.DataFrame) -> pd.DataFrame:
                 "h_within_1e-3": int((g["h_gap"] <= 1e-3).sum()),
                 "worst_h_gap": float(g["h_gap"].max()),
                 "step_saving": float(1.0 - g["steps_early"].sum() / g["steps_strict"].sum()),
+                "known_step_saving": float(1.0 - g["steps_known"].sum() / g["steps_strict"].sum()),
+                "known_grain_step_saving": float(1.0 - g["grain_steps_known"].sum() / g["grain_steps_strict"].sum()),
             }
         )
     return pd.DataFrame(out)
+
+
+def bound_by_length(table: pd.DataFrame) -> pd.DataFrame:
+    """Per L (and over all): the discharges and the saving of a rule that stopped as soon as s and h
+    were final, in steps and in grain-steps (the CPU): the most any stop rule could save there."""
+    one = table.drop_duplicates(["L", "w", "pile_id"])
+    groups = [(float(length), g) for length, g in one.groupby("L")] + [("all", one)]
+    return pd.DataFrame(
+        [
+            {
+                "L": length,
+                "discharges": len(g),
+                "known_step_saving": float(1.0 - g["steps_known"].sum() / g["steps_strict"].sum()),
+                "known_grain_step_saving": float(1.0 - g["grain_steps_known"].sum() / g["grain_steps_strict"].sum()),
+            }
+            for length, g in groups
+        ]
+    )
