@@ -150,8 +150,10 @@ def test_the_discharge_time_step_is_its_own_and_the_pile_keeps_its_own(pile):
     assert explicit.time_step() == 1e-3
     coarse = discharge(pile, 3.0, protocol=DischargeProtocol(dt_safety=0.16))
     fine = discharge(pile, 3.0, protocol=DischargeProtocol(dt_safety=0.08))
-    # twice the step: about half the steps for the same physical duration
-    assert 0.3 < coarse.steps / fine.steps < 0.7
+    # twice the step: each step covers twice the physical time (the two runs are two trajectories
+    # of a chaotic flow, so their durations, and with them their step counts, differ: at L = 25,
+    # w = 3 one lets 9 grains out, the other 20)
+    assert coarse.duration / coarse.steps == pytest.approx(2 * fine.duration / fine.steps, rel=1e-9)
 
 
 @pytest.mark.parametrize("bad", [0.0, 1.0, -0.1, float("nan"), True])

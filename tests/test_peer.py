@@ -8,6 +8,7 @@ import sys
 
 import pytest
 
+from pilesim.bench import SCENE_SKIN
 from pilesim.io import fixture_path, read_pile
 from pilesim.params import Params
 from pilesim.peer import lammps_input
@@ -15,14 +16,18 @@ from pilesim.peer import lammps_input
 
 def test_the_lammps_scene_is_the_pilesim_scene():
     pile = read_pile(fixture_path())
-    data, script, n_floor = lammps_input(pile, 100, 1e-3, Params())
+    data, script, n_floor = lammps_input(pile, 100, 1e-3, Params(skin=SCENE_SKIN))
     atoms = [line.split() for line in data.splitlines() if len(line.split()) == 7 and line.split()[0].isdigit()]
     mobile = [a for a in atoms if a[1] == "1"]
     assert len(mobile) == pile.n and len(atoms) == pile.n + n_floor
     # mass = density * pi r^2 in 2-D must give pilesim's m = d^2 / d_max^2
     d, rho = float(mobile[0][2]), float(mobile[0][3])
     assert rho * 3.141592653589793 * (d / 2) ** 2 == pytest.approx((d / 1.05) ** 2)
-    assert "gran/hooke/history 1000.0 750.0" in script and "timestep 0.001" in script and "neighbor 0.3" in script
+    assert (
+        "gran/hooke/history 1000.0 750.0" in script
+        and "timestep 0.001" in script
+        and f"neighbor {SCENE_SKIN} bin" in script
+    )
     assert n_floor == 751 - 49  # the floor's 751 sites less the 49 within the hole of width 5
 
 

@@ -29,6 +29,10 @@ from .io import fixture_path, read_pile, write_bank
 from .params import Floor, Params
 from .pile import Pile, restore
 
+#: the standard scene's Verlet skin, fixed (with its dt = 1e-3) so that its rate compares across
+#: landings and with LAMMPS; Params.skin, the workflow's, is tuned for the stages' coarser steps
+SCENE_SKIN = 0.3
+
 
 def standard_scene(pile: Pile, params: Params, hole_width: float = 5.0):
     return restore(pile, params, Floor(pile.length, hole_width), name="bench L=75 w=5")
@@ -325,7 +329,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--steps", type=int, default=100_000)
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--dt", type=float, default=1e-3)
-    ap.add_argument("--skin", type=float, default=None, help="Verlet skin (default: Params default)")
+    ap.add_argument("--skin", type=float, default=None, help=f"Verlet skin (default: the scene's, {SCENE_SKIN})")
     ap.add_argument("--no-split", action="store_true", help="skip the instrumented time-split pass")
     ap.add_argument("--rebuild-fixture", action="store_true", help="deposit the L = 75 fixture pile again")
     ap.add_argument("--against", metavar="REV", help="compare with the engine at git revision REV, run in turn")
@@ -364,9 +368,9 @@ def main(argv: list[str] | None = None) -> int:
         from .deposition import DepositionProtocol, deposit
 
         first_landing = DepositionProtocol(rain_dt_safety=None, relax_dt_safety=None)
-        write_bank([deposit(75.0, seed=1, protocol=first_landing)], fixture_path())
+        write_bank([deposit(75.0, seed=1, params=Params(skin=SCENE_SKIN), protocol=first_landing)], fixture_path())
     pile = read_pile(fixture_path())
-    params = Params(dt=args.dt) if args.skin is None else Params(dt=args.dt, skin=args.skin)
+    params = Params(dt=args.dt, skin=SCENE_SKIN if args.skin is None else args.skin)
 
     t0 = time.perf_counter()
     timed_run(pile, params, 10)  # compiles (or loads the cache); excluded from every figure below

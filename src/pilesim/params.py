@@ -27,7 +27,10 @@ class Params:
     (masses m = d^2 / diameter_max^2, the largest grain has mass 1).
 
     Numerics: ``dt`` (None: ``dt_safety`` times the stability bound of the
-    stiffest mode), ``skin`` of the Verlet list (in d), ``max_overlap`` (an
+    stiffest mode), ``skin`` of the Verlet list (in d: it changes which pairs are listed, never
+    which touch, so only the cost; 0.4 costs 2-8 % less per grain-step than 0.3 at the stages'
+    default steps, measured on depositions at L = 50 and discharges at L = 75 and 100,
+    docs/performance.md), ``max_overlap`` (an
     overlap beyond this fraction of the larger diameter of the pair (on the
     floor: of the mobile grain, so both paths agree) stops the run with
     StabilityError; the worst impacts of the paper's rain are those of the
@@ -49,7 +52,7 @@ class Params:
     diameter_max: float = 1.05
     dt: float | None = None
     dt_safety: float = 0.08
-    skin: float = 0.3
+    skin: float = 0.4
     max_overlap: float = 0.29
     removal_depth: float = 1.05
 

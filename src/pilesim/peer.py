@@ -4,7 +4,7 @@ The same L = 75 bank pile (588 grains, the bench fixture) with the same hole of 
 centre of the same d/10 floor, the same contact law as far as LAMMPS's ``gran/hooke/history``
 expresses it (k_n = 1000, k_t = 750, mu = 0.9, no tangential damping; LAMMPS's normal dashpot is
 m_eff gamma_n v_n with one gamma_n, set to critical damping for a pair of d = 1 grains, where
-pilesim damps every pair critically), gravity, the same Verlet skin (0.3), the same step
+pilesim damps every pair critically), gravity, the same Verlet skin (the scene's, 0.3), the same step
 (dt = 1e-3) and number of steps, one core each. Grains that fall below y = -1.05 leave both.
 LAMMPS needs the floor as frozen atoms (excluded from each other, never integrated); pilesim
 finds floor contacts by lattice arithmetic. Rates count mobile grain-steps only, averaged over the
@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .bench import cpu_model, timed_run
+from .bench import SCENE_SKIN, cpu_model, timed_run
 from .io import fixture_path, read_pile
 from .params import Floor, Params
 
@@ -129,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     if shutil.which(args.lmp) is None:
         raise SystemExit(f"no LAMMPS binary {args.lmp!r}: apt-get install lammps (Debian), or pass --lmp")
     pile = read_pile(fixture_path())
-    params = Params(dt=args.dt)
+    params = Params(dt=args.dt, skin=SCENE_SKIN)
     timed_run(pile, params, 10)  # compile (or load the cache): excluded
     ours, theirs = [], []
     for _ in range(args.runs):  # in turn, so that a drift of the machine's speed hits both
@@ -142,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
                 "final_grains": r["final_grains"],
             }
         )
-        theirs.append(run_lammps(pile, args.steps, args.dt, Params(), args.lmp))
+        theirs.append(run_lammps(pile, args.steps, args.dt, Params(skin=SCENE_SKIN), args.lmp))
     ratios = [a["particle_steps_per_s"] / b["particle_steps_per_s"] for a, b in zip(ours, theirs)]
     out = {
         "benchmark": "standard_scene_L75_w5: pilesim against LAMMPS gran/hooke/history, one core each",

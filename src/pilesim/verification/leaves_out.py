@@ -95,7 +95,10 @@ def leaves_out(
         )
 
     # 1. free fall not simulated: the grain-steps avoided are counted exactly; wall times
-    # and N differ between the two also through chaos (different piles), hence several seeds
+    # and N differ between the two also through chaos (different piles), hence several seeds.
+    # The work with the fall is this run's own plus the fall's grain-steps it skipped: the other
+    # run's count is another trajectory's (at L = 10 its relaxation alone varies 2.5x between two
+    # piles), so it goes into the note only
     ns_on, ns_off, t_on, t_off, skipped, simulated, simulated_full = [], [], 0.0, 0.0, 0.0, 0.0, 0.0
     for k in range(seeds):
         t0 = time.perf_counter()
@@ -121,7 +124,7 @@ def leaves_out(
         diff <= 3 * err + 1,
         f"L = {length_free_fall:g}, {seeds} piles; {skipped / (skipped + simulated):.0%} of the grain-steps "
         f"skipped ({simulated:.3g} simulated vs {simulated_full:.3g} with the fall); mean N within 3 standard errors",
-        counted=(simulated, simulated_full, "particle-steps"),
+        counted=(simulated, simulated + skipped, "particle-steps"),
     )
 
     # 2. floor by lattice lookup, no floor-floor pairs, fixed grains never integrated.  A flow
