@@ -151,6 +151,7 @@ properties:
       stop_rule_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
       stop_rule_piles: {type: integer, minimum: 1}
       stop_rule_margins: {type: array, items: {type: number, minimum: 0}}
+      stop_rule_creep: {type: array, items: {type: number, exclusiveMinimum: 0}}
       dt_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
       dt_piles: {type: array, items: {type: integer, minimum: 2}}
       pile_count_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}

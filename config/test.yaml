@@ -21,6 +21,7 @@ verification:
   stop_rule_lengths: [10]
   stop_rule_piles: 1
   stop_rule_margins: [3.0]
+  stop_rule_creep: [0.001]
   dt_lengths: [10]
   dt_piles: [3]
   dt_safeties: [0.04, 0.16]

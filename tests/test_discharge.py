@@ -98,26 +98,34 @@ def test_a_discharge_that_stops_when_its_answer_is_known_agrees_with_the_strict_
 def test_the_stop_rule_study_measures_the_candidate_inside_the_strict_run():
     from pilesim.verification.stop_rule import bound_by_length, stop_rule_study, summary
 
-    t = stop_rule_study([12.0], [0.0, 3.0], piles=1, seed=3, margins=(3.0,))
-    assert len(t) == 2 and (t["steps_early"] <= t["steps_strict"]).all()
-    no_hole = t[t["w"] == 0.0].iloc[0]
+    t = stop_rule_study([12.0], [0.0, 3.0], piles=1, seed=3, margins=(3.0,), creep_tolerances=(1e-3,))
+    assert len(t) == 4 and (t["steps_early"] <= t["steps_strict"]).all()
+    assert (t["grain_steps_early"] <= t["grain_steps_strict"]).all()
+    no_hole = t[(t["w"] == 0.0) & (t["rule"] == "near_centre")].iloc[0]
     assert no_hole["s_early"] == no_hole["s_strict"] == 0 and no_hole["saving"] >= 0
     # a bank pile is at rest to 1e-6 d: with no hole its answer is known before the first step
     assert no_hole["steps_known"] == 0 and no_hole["known_saving"] == 1.0
     assert (t["steps_known"] <= t["steps_strict"]).all() and (t["grain_steps_known"] <= t["grain_steps_strict"]).all()
     s = summary(t)
     assert list(s.columns) == [
-        "margin",
+        "rule",
+        "threshold",
         "discharges",
         "same_s",
+        "same_s_and_h",
         "h_within_1e-3",
         "worst_h_gap",
         "step_saving",
+        "grain_step_saving",
         "known_step_saving",
         "known_grain_step_saving",
     ]
     b = bound_by_length(t)
     assert list(b["L"]) == [12.0, "all"] and list(b["discharges"]) == [2, 2]
+    # a bank pile at rest creeps by nothing: with no hole the creep rule stops at its first chance,
+    # the second check after the start (the first has no earlier positions to compare with)
+    creep = t[(t["w"] == 0.0) & (t["rule"] == "creep")].iloc[0]
+    assert creep["s_early"] == 0 and creep["h_gap"] <= 1e-6 and 0 < creep["steps_early"] <= creep["steps_strict"]
 
 
 def test_the_answer_is_known_from_the_first_check_after_which_s_and_h_never_move():

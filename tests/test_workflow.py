@@ -247,7 +247,8 @@ def test_verification_target_writes_its_tables_and_figures(project):
     # (their chi^2 needs two banks with a w_c, which four piles at L = 15 need not give)
     assert list(scatter["error_scale"]) == [1.4] and "chi2_per_dof_widened" in scatter
     stop = pd.read_csv(out / "stop_rule.csv")
-    assert len(stop) == 6 and set(stop["w"]) == {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}
+    assert len(stop) == 12 and set(stop["w"]) == {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}
+    assert set(zip(stop["rule"], stop["threshold"])) == {("near_centre", 3.0), ("creep", 0.001)}
     assert (stop["steps_early"] <= stop["steps_strict"]).all()
     assert (stop["steps_known"] <= stop["steps_strict"]).all()
     assert "known_grain_step_saving" in (out / "stop_rule_bound.csv").read_text()

@@ -138,3 +138,26 @@ def at_rest_near_centre(sim, half_width: float, criteria: EquilibriumCriteria) -
         np.sqrt(np.max(np.sum(f * f, axis=1))) <= criteria.force_tolerance
         and np.max(kinetic) <= criteria.kinetic_tolerance
     )
+
+
+def creep_since(sim, previous: tuple[np.ndarray, np.ndarray] | None) -> float:
+    """The largest distance any grain has moved since ``previous`` = (ids, positions) of an earlier
+    check (``snapshot``): inf if there is none, if a grain has left since, or if a grain is below the
+    floor (in the hole, on its way out). A heap whose every grain creeps by less than a tolerance
+    between two checks is still in the sense of its answer, not of the strict criteria."""
+    if previous is None:
+        return math.inf
+    ids, pos = previous
+    if sim.n != ids.shape[0] or not np.array_equal(sim.ids, ids):
+        return math.inf
+    now = sim.positions
+    if now.shape[0] == 0:
+        return 0.0
+    if np.any(now[:, 1] < 0.0):
+        return math.inf
+    return float(np.sqrt(np.max(np.sum((now - pos) ** 2, axis=1))))
+
+
+def snapshot(sim) -> tuple[np.ndarray, np.ndarray]:
+    """What ``creep_since`` compares with: the grains' ids and positions now."""
+    return sim.ids, sim.positions

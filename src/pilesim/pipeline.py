@@ -639,6 +639,7 @@ def verification_stop_rule(
     widths: Sequence[float],
     piles: int,
     margins: Sequence[float],
+    creep: Sequence[float],
     seed: int,
     protocol: dict,
     out: str,
@@ -647,7 +648,9 @@ def verification_stop_rule(
 ) -> None:
     from .verification.stop_rule import bound_by_length, stop_rule_study, summary
 
-    table = stop_rule_study(lengths, widths, int(piles), int(seed), tuple(margins), make_discharge(protocol))
+    table = stop_rule_study(
+        lengths, widths, int(piles), int(seed), tuple(margins), make_discharge(protocol), tuple(creep)
+    )
     write_csv(table, out)
     _verification_table("stop_rule_summary", summary(table), summary_out)
     _verification_table("stop_rule_bound", bound_by_length(table), bound_out)

@@ -120,6 +120,7 @@ rule verification_stop_rule:
         widths=[float(w) for w in WIDTHS],
         piles=VERIFY["stop_rule_piles"],
         margins=VERIFY["stop_rule_margins"],
+        creep=VERIFY["stop_rule_creep"],
         seed=config["seed"],
         protocol=DISCHARGE,
     script:

@@ -4,5 +4,5 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p, o = snakemake.params, snakemake.output
     pipeline.verification_stop_rule(
-        p.lengths, p.widths, p.piles, p.margins, p.seed, p.protocol, o.table, o.summary, o.bound
+        p.lengths, p.widths, p.piles, p.margins, p.creep, p.seed, p.protocol, o.table, o.summary, o.bound
     )

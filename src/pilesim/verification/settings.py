@@ -11,8 +11,8 @@ class VerificationSettings:
     near and above the transition at L = 25); ``stiff_kn``, ``kt_over_kn``: the
     stiff contacts of the stability study; ``leaves_out_steps``,
     ``free_fall_length``, ``seeds``: the sizes of the leaves-out study;
-    ``stop_rule_*``: the lengths, piles per length and neighbourhood margins of
-    the stop-rule study (at every width of the study's grid); ``dt_*``: the
+    ``stop_rule_*``: the lengths, piles per length, neighbourhood margins and creep
+    tolerances of the stop-rule study (at every width of the study's grid); ``dt_*``: the
     lengths, piles per length and steps (fractions of the stability bound, the
     finest is the reference) of the time-step study of every observable;
     ``dt_stage_safeties``: the steps of the two studies that give one stage its own
@@ -37,6 +37,7 @@ class VerificationSettings:
     stop_rule_lengths: tuple[float, ...] = (25.0, 50.0, 75.0, 100.0, 125.0)
     stop_rule_piles: int = 6
     stop_rule_margins: tuple[float, ...] = (1.0, 2.0, 3.0, 5.0)
+    stop_rule_creep: tuple[float, ...] = (1e-3, 3e-4, 1e-4)
     dt_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
     dt_piles: tuple[int, ...] = (32, 32, 6)
     dt_safeties: tuple[float, ...] = (0.04, 0.08, 0.16, 0.24, 0.32, 0.48)

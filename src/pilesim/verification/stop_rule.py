@@ -14,11 +14,12 @@ would stop there; the steps after it are the most any rule, this one or another,
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 
 from ..deposition import deposit
 from ..discharge import DischargeProtocol, centre_height, discharge
-from ..equilibrium import at_rest_near_centre
+from ..equilibrium import at_rest_near_centre, creep_since, snapshot
 
 #: h counts as the strict answer within this many d (the issue's proof criterion)
 H_TOLERANCE = 1e-3
@@ -37,50 +38,74 @@ def answer_known(trace, s_final: int, h_final: float, steps_final: int, n_final:
     return min(points[first][0], steps_final), float(sum(cost[:first])), float(sum(cost))
 
 
+def _first_stop(trace, k: int, confirmations: int) -> int:
+    """The index of the first check at which candidate ``k`` held at ``confirmations`` checks in a row
+    (trace[0] is the start), or len(trace): never before the strict rule, so it stops with it."""
+    for a in range(confirmations, len(trace)):
+        if all(t[3][k] for t in trace[a - confirmations + 1 : a + 1]):
+            return a
+    return len(trace)
+
+
 def stop_rule_study(
-    lengths, widths, piles: int, seed: int = 1, margins=(2.0, 3.0, 5.0), protocol: DischargeProtocol | None = None
+    lengths,
+    widths,
+    piles: int,
+    seed: int = 1,
+    margins=(2.0, 3.0, 5.0),
+    protocol: DischargeProtocol | None = None,
+    creep_tolerances=(),
 ) -> pd.DataFrame:
-    """One row per (L, w, pile, margin): s and h strict and at the candidate stop, and the steps of each."""
+    """One row per (L, w, pile, candidate): s and h strict and at the candidate's stop, and the steps
+    of each. The candidates: ``near_centre`` (the grains within w/2 + margin of the centre at rest,
+    ``at_rest_near_centre``), one per margin; ``creep`` (no grain anywhere moved more than the
+    tolerance, in d, since the last check, and none in the hole: ``creep_since``), one per tolerance."""
     protocol = protocol or DischargeProtocol()
     crit = protocol.equilibrium
+    candidates = [("near_centre", float(m)) for m in margins] + [("creep", float(c)) for c in creep_tolerances]
     rows = []
     for length in lengths:
         bank = [deposit(float(length), seed, pile_id=k) for k in range(piles)]
         for pile in bank:
             for w in widths:
                 trace = []
+                last = [None]
 
-                def record(sim, floor, w=w, trace=trace):
+                def record(sim, floor, w=w, trace=trace, last=last):
                     pos, d = sim.positions, sim.diameters
-                    known = [at_rest_near_centre(sim, 0.5 * w + m, crit) for m in margins]
+                    creep = creep_since(sim, last[0])
+                    last[0] = snapshot(sim)
+                    held = [
+                        at_rest_near_centre(sim, 0.5 * w + value, crit) if rule == "near_centre" else creep <= value
+                        for rule, value in candidates
+                    ]
                     h = centre_height(pos[:, 0], pos[:, 1], d)
-                    trace.append((sim.steps_done, sim.left_through_hole, h, known, sim.n))
+                    trace.append((sim.steps_done, sim.left_through_hole, h, held, sim.n))
 
                 r = discharge(pile, float(w), protocol=protocol, on_check=record)
                 known_at, cost_known, cost = answer_known(
                     [(t[0], t[4], t[1], t[2]) for t in trace], r.avalanche_size, r.centre_height, r.steps, len(r.grains)
                 )
-                for k, margin in enumerate(margins):
-                    stop = None
-                    for a in range(crit.confirmations, len(trace)):  # trace[0] is the start
-                        run = trace[a - crit.confirmations + 1 : a + 1]
-                        if all(t[3][k] for t in run):
-                            stop = trace[a]
-                            break
-                    if stop is None:  # never before the strict rule: it stops with it
-                        stop = (r.steps, r.avalanche_size, r.centre_height, None)
+                ends = [(t[0], t[1], t[2]) for t in trace] + [(r.steps, r.avalanche_size, r.centre_height)]
+                grains = [t[4] for t in trace]
+                cost_before = np.concatenate(([0.0], np.cumsum(np.diff([e[0] for e in ends]) * np.array(grains))))
+                for k, (rule, value) in enumerate(candidates):
+                    at = _first_stop(trace, k, crit.confirmations)
+                    stop = ends[at]
                     rows.append(
                         {
                             "L": float(length),
                             "w": float(w),
                             "pile_id": pile.pile_id,
-                            "margin": margin,
+                            "rule": rule,
+                            "threshold": value,
                             "s_strict": r.avalanche_size,
                             "h_strict": r.centre_height,
                             "steps_strict": r.steps,
                             "s_early": stop[1],
                             "h_early": stop[2],
                             "steps_early": min(stop[0], r.steps),
+                            "grain_steps_early": float(cost_before[at]),
                             "steps_known": known_at,
                             "grain_steps_known": cost_known,
                             "grain_steps_strict": cost,
@@ -95,19 +120,23 @@ def stop_rule_study(
 
 
 def summary(table: pd.DataFrame) -> pd.DataFrame:
-    """Per margin: discharges, how many have identical s and h within 1e-3, the worst h gap, the step
-    saving; and, the same on every row (it depends on no margin), the saving of a rule that stopped
-    as soon as the answer was final, in steps and in grain-steps: what no stop rule can beat."""
+    """Per candidate (rule, threshold): discharges, how many have identical s and h within 1e-3, the
+    worst h gap, the step saving; and, the same on every row (it depends on no candidate), the saving
+    of a rule that stopped as soon as the answer was final, in steps and in grain-steps: what no stop
+    rule can beat."""
     out = []
-    for margin, g in table.groupby("margin"):
+    for (rule, threshold), g in table.groupby(["rule", "threshold"], sort=False):
         out.append(
             {
-                "margin": margin,
+                "rule": rule,
+                "threshold": threshold,
                 "discharges": len(g),
                 "same_s": int(g["same_s"].sum()),
+                "same_s_and_h": int((g["same_s"] & (g["h_gap"] <= H_TOLERANCE)).sum()),
                 "h_within_1e-3": int((g["h_gap"] <= 1e-3).sum()),
                 "worst_h_gap": float(g["h_gap"].max()),
                 "step_saving": float(1.0 - g["steps_early"].sum() / g["steps_strict"].sum()),
+                "grain_step_saving": float(1.0 - g["grain_steps_early"].sum() / g["grain_steps_strict"].sum()),
                 "known_step_saving": float(1.0 - g["steps_known"].sum() / g["steps_strict"].sum()),
                 "known_grain_step_saving": float(1.0 - g["grain_steps_known"].sum() / g["grain_steps_strict"].sum()),
             }
