@@ -324,6 +324,64 @@ def discharge_split(lengths, widths, piles: int = 1, seed: int = 2010) -> dict:
     }
 
 
+def skin_costs(lengths, skins, widths, piles: int = 2, rounds: int = 3, seed: int = 2010) -> dict:
+    """CPU per grain-step of each Verlet skin, in turn on the same work (``rounds`` rounds, medians and
+    the median of each round's ratio to the first skin): depositions of ``piles`` piles per L, and
+    their discharges at every width. Each skin's runs are other trajectories of a chaotic flow (the
+    forces agree to rounding, the order of summation follows the list), so their step counts differ;
+    the cost per grain-step is what a skin changes. Compile excluded."""
+    from .deposition import deposit
+    from .discharge import discharge
+
+    discharge(deposit(6.0, 0), 1.0)  # compiles (or loads the cache)
+    bank = {float(length): [deposit(float(length), seed, pile_id=k) for k in range(piles)] for length in lengths}
+    per = {(stage, length, skin): [] for stage in ("deposition", "discharge") for length in bank for skin in skins}
+    for r in range(rounds):
+        for length, piles_of_l in bank.items():
+            for skin in skins:
+                cpu, work = 0.0, 0.0
+                for k in range(piles):
+                    t0 = time.process_time()
+                    p = deposit(length, seed + 1 + r, Params(skin=skin), pile_id=k)
+                    cpu += time.process_time() - t0
+                    work += p.meta["grain_steps"]
+                per[("deposition", length, skin)].append(cpu / work)
+                cpu, work = 0.0, 0.0
+                for pile in piles_of_l:
+                    for w in widths:
+                        at = []
+                        t0 = time.process_time()
+                        res = discharge(
+                            pile,
+                            float(w),
+                            pile.params.replace(skin=skin),
+                            on_check=lambda sim, floor, at=at: at.append((sim.steps_done, sim.n)),
+                        )
+                        cpu += time.process_time() - t0
+                        at.append((res.steps, len(res.grains)))
+                        work += sum((b[0] - a[0]) * a[1] for a, b in zip(at[:-1], at[1:]))
+                per[("discharge", length, skin)].append(cpu / work)
+    rows = []
+    for (stage, length, skin), values in per.items():
+        first = per[(stage, length, skins[0])]
+        rows.append(
+            {
+                "stage": stage,
+                "L": length,
+                "skin": skin,
+                "ns_per_grain_step": 1e9 * statistics.median(values),
+                "ratio_to_first_skin": statistics.median(a / b for a, b in zip(values, first)),
+            }
+        )
+    return {
+        "benchmark": "skin_costs",
+        "spec": {"lengths": list(bank), "skins": list(skins), "widths": list(widths), "piles": piles, "rounds": rounds},
+        "rows": rows,
+        "cpu": cpu_model(),
+        "cpus": os.cpu_count(),
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pilesim.bench", description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=100_000)
@@ -349,7 +407,19 @@ def main(argv: list[str] | None = None) -> int:
         help="the API workload: deposit --piles piles at each of --lengths, discharge each at every --widths "
         "(default settings); with --against, old and new in turn",
     )
+    ap.add_argument(
+        "--skins",
+        type=float,
+        nargs="+",
+        metavar="SKIN",
+        help="the CPU per grain-step of each Verlet skin on depositions of --piles piles at each of --lengths "
+        "and their discharges at every --widths, in turn (--runs rounds); the first skin is the reference",
+    )
     args = ap.parse_args(argv)
+    if args.skins:
+        json.dump(skin_costs(args.lengths, args.skins, args.widths, args.piles, args.runs), sys.stdout)
+        sys.stdout.write("\n")
+        return 0
     if args.workload:
         json.dump(workload(args.lengths, args.piles, args.widths, args.against, args.pairs), sys.stdout)
         sys.stdout.write("\n")
