@@ -28,9 +28,8 @@ class Params:
 
     Numerics: ``dt`` (None: ``dt_safety`` times the stability bound of the
     stiffest mode), ``skin`` of the Verlet list (in d: it changes which pairs are listed, never
-    which touch, so only the cost; 0.4 costs 2-8 % less per grain-step than 0.3 at the stages'
-    default steps, measured on depositions at L = 50 and discharges at L = 75 and 100,
-    docs/performance.md), ``max_overlap`` (an
+    which touch, so only the cost; with 0.4 the default study ran in 0.945 of the time it took with
+    0.3, one run after the other, docs/performance.md), ``max_overlap`` (an
     overlap beyond this fraction of the larger diameter of the pair (on the
     floor: of the mobile grain, so both paths agree) stops the run with
     StabilityError; the worst impacts of the paper's rain are those of the
