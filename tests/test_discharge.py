@@ -141,6 +141,14 @@ def test_the_answer_is_known_from_the_first_check_after_which_s_and_h_never_move
     assert answer_known([(0, 5, 0, 3.0), (100, 5, 0, 3.0)], 1, 3.0, 150, 4) == (150, 750.0, 750.0)
 
 
+def test_the_grain_steps_of_a_run_charge_each_stretch_the_grains_at_its_start():
+    from pilesim.discharge import grain_steps_at
+
+    # (steps, grains): 100 steps of 10 grains, 50 of 7, 250 of 7; the start owes nothing
+    assert list(grain_steps_at([(0, 10), (100, 7), (150, 7), (400, 3)])) == [0.0, 1000.0, 1350.0, 3100.0]
+    assert list(grain_steps_at([(0, 4)])) == [0.0]
+
+
 def test_an_unknown_stop_rule_is_refused():
     with pytest.raises(ValueError, match="stop must be 'static' or 'answer'"):
         DischargeProtocol(stop="soon")

@@ -331,7 +331,7 @@ def skin_costs(lengths, skins, widths, piles: int = 2, rounds: int = 3, seed: in
     forces agree to rounding, the order of summation follows the list), so their step counts differ;
     the cost per grain-step is what a skin changes. Compile excluded."""
     from .deposition import deposit
-    from .discharge import discharge
+    from .discharge import discharge, grain_steps_at
 
     discharge(deposit(6.0, 0), 1.0)  # compiles (or loads the cache)
     bank = {float(length): [deposit(float(length), seed, pile_id=k) for k in range(piles)] for length in lengths}
@@ -359,7 +359,7 @@ def skin_costs(lengths, skins, widths, piles: int = 2, rounds: int = 3, seed: in
                         )
                         cpu += time.process_time() - t0
                         at.append((res.steps, len(res.grains)))
-                        work += sum((b[0] - a[0]) * a[1] for a, b in zip(at[:-1], at[1:]))
+                        work += grain_steps_at(at)[-1]
                 per[("discharge", length, skin)].append(cpu / work)
     rows = []
     for (stage, length, skin), values in per.items():

@@ -157,6 +157,15 @@ def centre_height(x, y, d) -> float:
     return float(np.max(y[on_line] + np.sqrt(r[on_line] ** 2 - x[on_line] ** 2)))
 
 
+def grain_steps_at(checks) -> np.ndarray:
+    """The work done by each of a run's checks ``(steps_done, grains)`` (the start first): the grain-steps
+    (steps times the grains present over them, which the CPU follows) from the start to each check.
+    Grains leave between two checks; the count at the earlier one is charged, as an upper bound."""
+    steps = np.array([c[0] for c in checks], float)
+    grains = np.array([c[1] for c in checks], float)
+    return np.concatenate(([0.0], np.cumsum(np.diff(steps) * grains[:-1])))
+
+
 def _check_width(w) -> float:
     if isinstance(w, bool) or not isinstance(w, (int, float, np.floating, np.integer)) or not math.isfinite(w) or w < 0:
         raise ValueError(f"outlet width w must be a finite number >= 0, got {w!r}")

@@ -14,11 +14,10 @@ would stop there; the steps after it are the most any rule, this one or another,
 
 from __future__ import annotations
 
-import numpy as np
 import pandas as pd
 
 from ..deposition import deposit
-from ..discharge import DischargeProtocol, centre_height, discharge
+from ..discharge import DischargeProtocol, centre_height, discharge, grain_steps_at
 from ..equilibrium import at_rest_near_centre, creep_since, snapshot
 
 #: h counts as the strict answer within this many d (the issue's proof criterion)
@@ -34,15 +33,15 @@ def answer_known(trace, s_final: int, h_final: float, steps_final: int, n_final:
     first = len(points) - 1
     while first > 0 and points[first - 1][2] == s_final and abs(points[first - 1][3] - h_final) <= H_TOLERANCE:
         first -= 1
-    cost = [(b[0] - a[0]) * a[1] for a, b in zip(points[:-1], points[1:])]
-    return min(points[first][0], steps_final), float(sum(cost[:first])), float(sum(cost))
+    cost = grain_steps_at(points)
+    return min(points[first][0], steps_final), float(cost[first]), float(cost[-1])
 
 
 def _first_stop(trace, k: int, confirmations: int) -> int:
     """The index of the first check at which candidate ``k`` held at ``confirmations`` checks in a row
     (trace[0] is the start), or len(trace): never before the strict rule, so it stops with it."""
     for a in range(confirmations, len(trace)):
-        if all(t[3][k] for t in trace[a - confirmations + 1 : a + 1]):
+        if all(t[4][k] for t in trace[a - confirmations + 1 : a + 1]):
             return a
     return len(trace)
 
@@ -80,15 +79,14 @@ def stop_rule_study(
                         for rule, value in candidates
                     ]
                     h = centre_height(pos[:, 0], pos[:, 1], d)
-                    trace.append((sim.steps_done, sim.left_through_hole, h, held, sim.n))
+                    trace.append((sim.steps_done, sim.n, sim.left_through_hole, h, held))
 
                 r = discharge(pile, float(w), protocol=protocol, on_check=record)
                 known_at, cost_known, cost = answer_known(
-                    [(t[0], t[4], t[1], t[2]) for t in trace], r.avalanche_size, r.centre_height, r.steps, len(r.grains)
+                    trace, r.avalanche_size, r.centre_height, r.steps, len(r.grains)
                 )
-                ends = [(t[0], t[1], t[2]) for t in trace] + [(r.steps, r.avalanche_size, r.centre_height)]
-                grains = [t[4] for t in trace]
-                cost_before = np.concatenate(([0.0], np.cumsum(np.diff([e[0] for e in ends]) * np.array(grains))))
+                ends = [(t[0], t[2], t[3]) for t in trace] + [(r.steps, r.avalanche_size, r.centre_height)]
+                cost_before = grain_steps_at(trace + [(r.steps, len(r.grains))])
                 for k, (rule, value) in enumerate(candidates):
                     at = _first_stop(trace, k, crit.confirmations)
                     stop = ends[at]
