@@ -459,3 +459,21 @@ def test_the_refinement_adds_widths_inside_each_peak_window(project):
                 abs(w - choice["peak_w"]) <= cfg["widths"]["refine"]["half_width"] + 1e-9 for w in choice["added"]
             )
     assert any(json.loads(p.read_text())["added"] for p in (project / "results").glob("L*/refined_widths.json"))
+
+
+def test_switching_the_refinement_on_in_a_finished_coarse_run_refines_it(project, tmp_path):
+    """A run without widths.refine still runs the checkpoint (adding nothing): Snakemake reruns a
+    checkpoint whose settings changed, never one that did not run, and the switch would be lost."""
+    import json
+
+    coarse = tmp_path / "coarse"
+    shutil.copytree(project, coarse, symlinks=True)
+    cfg = variant(coarse, "coarse", lambda c: c["widths"].pop("refine"))
+    targets = [f"results/L{length}/refined_widths.json" for length in (10, 15)]
+    snakemake(coarse, *targets, "--cores", "1", "--configfile", cfg)  # (--configfile takes every name after it)
+    assert all(json.loads((coarse / t).read_text())["added"] == [] for t in targets)
+    # back to the refined grid: the checkpoint and all that reads the widths rerun, no deposition
+    jobs = planned_jobs(coarse, "config/test.yaml")
+    assert jobs.get("discharge_refine_widths") == 1 and jobs.get("discharge_table") == 2
+    assert jobs.get("statistics_peaks") == 1 and jobs.get("figures_fig4") == 1
+    assert not any(rule.startswith("deposit") for rule in jobs)

@@ -276,7 +276,7 @@ def refine_widths(coarse: dict[str, Sequence[str]], widths: dict, outs: Sequence
     configuration's, with its ``refine``); one JSON record of the choice per L."""
     from .analysis import refinement
 
-    refine = widths["refine"]
+    refine = widths.get("refine") or {"step": None, "half_width": None}  # None: the coarse grid only
     for (length, tables), out in zip(coarse.items(), outs, strict=True):
         w, sigma, top, added = refinement.refine_grid(read_tables(tables), float(length), widths)
         log.info("L = %s: coarse sigma_h/L largest at w = %s; %d widths added: %s", length, top, len(added), added)
@@ -286,8 +286,8 @@ def refine_widths(coarse: dict[str, Sequence[str]], widths: dict, outs: Sequence
                 "coarse_widths": [float(x) for x in w],
                 "coarse_sigma_h_over_L": [float(x) for x in sigma],
                 "peak_w": top,
-                "step": float(refine["step"]),
-                "half_width": float(refine["half_width"]),
+                "step": None if refine["step"] is None else float(refine["step"]),
+                "half_width": None if refine["half_width"] is None else float(refine["half_width"]),
                 "added": added,
             },
             out,

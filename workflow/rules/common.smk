@@ -22,7 +22,6 @@ config.update(RESOLVED)
 
 LENGTHS = [format_length(length) for length in RESOLVED["lengths"]]
 WIDTHS = [format_width(w) for w in width_grid(RESOLVED["widths"])]  # the coarse grid
-REFINE = RESOLVED["widths"]["refine"]
 PHYSICS = RESOLVED["params"]
 DEPOSITION = RESOLVED["deposition"]
 DISCHARGE = RESOLVED["discharge"]
@@ -83,10 +82,11 @@ def coarse_chunks(wildcards):
 
 def widths_at(length):
     """Every width discharged at L, in order: the coarse grid and, with widths.refine, the widths its
-    checkpoint added inside the peak window (known once the coarse discharges are done).
+    checkpoint added inside the peak window (known once the coarse discharges are done). The
+    checkpoint runs without widths.refine too (it adds none): Snakemake reruns a checkpoint whose
+    settings changed, but never one that did not run, so switching the refinement on in a finished
+    run would otherwise leave the figures on the coarse grid.
     """
-    if REFINE is None:
-        return WIDTHS
     choice = checkpoints.discharge_refine_widths.get().output[LENGTHS.index(length)]
     added = [format_width(w) for w in read_json(choice)["added"]]
     return sorted(WIDTHS + added, key=float)

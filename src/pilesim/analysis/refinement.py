@@ -76,8 +76,11 @@ def refine_grid(
     coarse: pd.DataFrame, length: float, widths: dict
 ) -> tuple[np.ndarray, np.ndarray, float | None, list[float]]:
     """The refinement of a grid ``widths`` ({min, max, step, refine}) at L from its coarse discharges:
-    (coarse w, their sigma_h/L, the coarse maximum, the widths added)."""
-    refine = widths["refine"]
+    (coarse w, their sigma_h/L, the coarse maximum, the widths added). Without ``refine`` it adds
+    none: the workflow's checkpoint runs either way, so that turning the refinement on or off, or
+    changing it, reruns the checkpoint and what depends on it (a checkpoint that never ran is not
+    rerun when a setting of a finished run changes)."""
+    refine = widths.get("refine") or {"step": widths["step"], "half_width": 0.0}
     w, sigma = coarse_sigma(coarse, length)
     top, added = refined_widths(
         w, sigma, float(widths["min"]), float(widths["max"]), float(refine["step"]), float(refine["half_width"])
