@@ -57,6 +57,7 @@ class VerificationSettings:
             "refined_1.0_0.2_1.0": {"min": 1.0, "max": 7.0, "step": 1.0, "refine": {"step": 0.2, "half_width": 1.0}},
             "refined_1.0_0.2_1.5": {"min": 1.0, "max": 7.0, "step": 1.0, "refine": {"step": 0.2, "half_width": 1.5}},
             "refined_0.5_0.25_1.0": {"min": 1.0, "max": 7.0, "step": 0.5, "refine": {"step": 0.25, "half_width": 1.0}},
+            "refined_0.5_0.25_0.5": {"min": 1.0, "max": 7.0, "step": 0.5, "refine": {"step": 0.25, "half_width": 0.5}},
         }
     )
 
