@@ -7,12 +7,18 @@
 # 32 piles where they are cheap (with 32, w_c(25) had an interval of +-0.215; 48 cost 9 s of wall),
 # fewer where they are not.
 lengths: [25, 50, 75, 100, 125]
-widths: {min: 1.0, max: 7.0, step: 0.5}
+# The 0.5 grid for every pile, then the two widths of the 0.25 grid beside each L's coarse sigma_h
+# maximum (a checkpoint after every coarse discharge): at L = 75 ... 125 the whole drop of sigma_h
+# falls between two or three coarse points, and on the coarse grid alone one sample fitted spikes
+# (chi^2/dof 12-15) and lost w_c(100). Within 1.0 (four widths) measured no better on the same
+# discharges and costs twice as much (README, "The default run"; refinement.md of the verification).
+widths: {min: 1.0, max: 7.0, step: 0.5, refine: {step: 0.25, half_width: 0.5}}
 piles: {25: 48, 50: 32, 75: 24, 100: 16, 125: 8}
 # Piles per job, per L: a job's start-up (interpreter, imports, kernel cache: about 1.3 s) cost more
-# than the eight discharges of a job at L = 25 (0.03 s each), so the small sizes run all their piles
-# in one job per width (7 deposition and 91 discharge jobs instead of 16 and 208; the same results).
-chunk_size: {25: 48, 50: 32, 75: 12, 100: 8, 125: 8}
+# than the eight discharges of a job at L = 25 (0.03 s each), so every size runs all its piles in one
+# job per width (5 deposition and 75 coarse discharge jobs instead of 16 and 208; the same results):
+# two cores stay busy on the other sizes' jobs, and the refinement's 30 s of start-ups are saved.
+chunk_size: {25: 48, 50: 32, 75: 24, 100: 16, 125: 8}
 seed: 2010
 
 figures:

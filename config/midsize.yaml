@@ -4,7 +4,7 @@
 # Its predicted cost:     python -m pilesim.cost --configfile config/midsize.yaml --cores 16
 # Everything not written here takes the package default (results/config_used.yaml).
 lengths: [25, 50, 75, 100, 125]
-widths: {min: 1.0, max: 7.0, step: 0.2}
+widths: {min: 1.0, max: 7.0, step: 0.2, refine: null}  # the paper's grid: no refinement (the default's would merge in)
 piles: {25: 600, 50: 400, 75: 300, 100: 60, 125: 30}
 chunk_size: 10
 seed: 2010

@@ -209,6 +209,12 @@ def test_the_same_values_in_another_key_order_resolve_to_the_same_spelling():
             "widths.refine",
             "in (0",
         ),
+        # a configfile's own grid under the default study's refinement, which it inherits: the way out
+        (
+            {"widths": {"min": 1.0, "max": 7.0, "step": 0.2, "refine": {"step": 0.25, "half_width": 0.5}}},
+            "widths.refine",
+            "widths.refine: null",
+        ),
         (
             {"widths": {"min": 1.0, "max": 6.0, "step": 1.0, "refine": {"step": 0.5, "half_width": 0.2}}},
             "widths.refine",

@@ -299,8 +299,10 @@ def test_cost_model_predicts_the_paper_scale_from_this_run(project):
     assert per[-1]["deposit_core_h"] / per[-1]["piles"] > per[0]["deposit_core_h"] / per[0]["piles"]
     # the default study's piles per job, one number per L: its jobs as the workflow plans them
     default = cost_prediction(project, "config.yaml")
-    assert [p["chunks"] for p in default["per_length"]] == [1, 1, 2, 2, 1]
-    assert default["jobs"] == 1 + 7 * (1 + 13)
+    assert [p["chunks"] for p in default["per_length"]] == [1, 1, 1, 1, 1]
+    # its 13 coarse widths and the refinement's (two beside the calibration's peak, one at an end of the grid)
+    assert all(p["widths"] in (14, 15) for p in default["per_length"])
+    assert default["jobs"] == 1 + sum(p["chunks"] * (1 + p["widths"]) for p in default["per_length"])
 
 
 def test_two_clean_copies_give_byte_identical_results_and_figures(project, tmp_path_factory):

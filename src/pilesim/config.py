@@ -294,7 +294,9 @@ def _refinement(key: str, coarse_step: float, refine: dict) -> tuple[float, floa
     try:
         check_refinement(coarse_step, fine, half)
     except ValueError as exc:
-        raise ValueError(f"config key '{key}': {exc}") from None
+        # a configfile that sets its own widths still inherits the default study's refinement
+        hint = " (widths.refine: null for the coarse grid alone)" if key == "widths.refine" else ""
+        raise ValueError(f"config key '{key}': {exc}{hint}") from None
     return fine, half
 
 
