@@ -305,6 +305,29 @@ def test_cost_model_predicts_the_paper_scale_from_this_run(project):
     assert default["jobs"] == 1 + sum(p["chunks"] * (1 + p["widths"]) for p in default["per_length"])
 
 
+def test_cost_model_reads_a_width_of_one_length_in_the_light_of_the_others():
+    """A refined calibration run has widths at some L only; such a width must not set the cost at every L."""
+    import pandas as pd
+
+    from pilesim.cost import discharge_wall_model
+
+    rows = [
+        {"L": length, "w": w, "wall_s": (1.0 + w) * (length / 10.0) ** 2}
+        for length in (10.0, 20.0)
+        for w in (1.0, 2.0, 3.0)
+    ]
+    rows.append({"L": 10.0, "w": 2.5, "wall_s": 3.5 * 1.1})  # refined at L = 10 alone, 10 % above the line
+    wall = discharge_wall_model(pd.DataFrame(rows))
+    # on the calibrated widths: the power law L^2 of the rows, at any L
+    for w in (1.0, 2.0, 3.0):
+        assert wall(40.0, w) == pytest.approx((1.0 + w) * 16.0)
+    # the refined width at L = 40 grows with L as its neighbours do (a fit of its one point was flat: 3.85)
+    assert 3.0 * 16.0 < wall(40.0, 2.5) < 4.0 * 16.0
+    assert wall(10.0, 2.5) == pytest.approx(3.85)
+    # beyond the calibrated widths: the end values
+    assert wall(20.0, 0.5) == pytest.approx(wall(20.0, 1.0)) and wall(20.0, 9.0) == pytest.approx(wall(20.0, 3.0))
+
+
 def test_two_clean_copies_give_byte_identical_results_and_figures(project, tmp_path_factory):
     # wall times live in benchmarks/timing/, never in results/: every result file is the same bytes
     twin = tmp_path_factory.mktemp("twin")

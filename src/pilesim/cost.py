@@ -5,9 +5,10 @@ Calibration: the per-pile deposition and per-discharge wall times (the timing
 tables in ``benchmarks/timing/``, kept apart from the scientific tables), the
 grains per pile (``results/L*/bank.parquet``) and the job benchmark files
 (``benchmarks/``: whole-job wall time, peak memory) of a run.  Costs are
-fitted as power laws in L (per width for discharges, interpolated between
-widths), the per-job overhead (interpreter start, kernel cache load, I/O) is
-the median of job wall time minus the work inside it.
+fitted as power laws in L (for discharges: at the width asked, interpolated
+between the widths each calibrated L was discharged at), the per-job overhead
+(interpreter start, kernel cache load, I/O) is the median of job wall time minus
+the work inside it.
 """
 
 from __future__ import annotations
@@ -55,6 +56,27 @@ def _benchmarks(directory: Path, pattern: str) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def discharge_wall_model(discharges: pd.DataFrame):
+    """A discharge's wall time at any (L, w), from timing rows (L, w, wall_s): at each calibrated L,
+    linear in w between the widths that L was discharged at (its end values beyond them), then a power
+    law in L through those values.
+
+    Interpolating within each L first is what lets a calibration run with a refined grid count: its
+    refined widths differ from L to L, and a width fitted across L on its own would rest on the one
+    or two L that have it (a width of one L would cost the same at every L)."""
+    curves = {}
+    for length, g in discharges.groupby("L"):
+        m = g.groupby("w")["wall_s"].mean()
+        curves[float(length)] = (m.index.to_numpy(float), m.to_numpy(float))
+    lengths = sorted(curves)
+
+    def wall(length: float, w: float) -> float:
+        at_w = [float(np.interp(float(w), *curves[c])) for c in lengths]
+        return _power_law(lengths, at_w)[0](length)
+
+    return wall
+
+
 class Calibration:
     def __init__(self, results: Path, benchmarks: Path):
         self.results = results
@@ -81,11 +103,7 @@ class Calibration:
         self.deposit_per_pile = lambda length: per_grain_step * work_per_pile(length)
         n_per_l = self.banks.groupby("L")["N"].mean()
         self.grains, self.grains_exponent = _power_law(n_per_l.index, n_per_l)
-        self.discharge_fits = {}
-        for w, g in self.discharges.groupby("w"):
-            m = g.groupby("L")["wall_s"].mean()
-            self.discharge_fits[float(w)] = _power_law(m.index, m)[0]
-        self.calibration_widths = np.array(sorted(self.discharge_fits))
+        self.discharge_per_pile = discharge_wall_model(self.discharges)
         dep = _benchmarks(benchmarks, "deposit/L*_chunk*.tsv")
         dis = _benchmarks(benchmarks, "discharge/L*_w*_chunk*.tsv")
         self.overhead = self._overhead(dep, dis)
@@ -130,17 +148,6 @@ class Calibration:
 
         path = self.results / f"L{length}" / "piles" / f"chunk{chunk}.parquet"
         return pq.ParquetFile(path).metadata.num_rows if path.exists() else 0
-
-    def discharge_per_pile(self, length: float, w: float) -> float:
-        ws = self.calibration_widths
-        if w <= ws[0]:
-            return self.discharge_fits[float(ws[0])](length)
-        if w >= ws[-1]:
-            return self.discharge_fits[float(ws[-1])](length)
-        k = int(np.searchsorted(ws, w))
-        lo, hi = ws[k - 1], ws[k]
-        f = (w - lo) / (hi - lo)
-        return (1 - f) * self.discharge_fits[float(lo)](length) + f * self.discharge_fits[float(hi)](length)
 
 
 def widths_at(config: dict, cal: Calibration, length: float) -> list[float]:
