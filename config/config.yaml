@@ -2,8 +2,8 @@
 # Only this study's own choices are written here; every other value takes its
 # default from the package (docs/model.md lists them, config/schema.yaml
 # describes each key) and results/config_used.yaml records the resolved whole.
-# The paper's five sizes in about a quarter of an hour on 2 cores. A pile with its 13 discharges
-# costs 1, 4, 11, 29 and 58 CPU-s at L = 25 ... 125 (README, "The bank and the discharges"): 48 and
+# The paper's five sizes in about a quarter of an hour on 2 cores. A pile with its 15 discharges
+# costs 0.9, 3.6, 11, 32 and 65 CPU-s at L = 25 ... 125 (README, "The bank and the discharges"): 48 and
 # 32 piles where they are cheap (with 32, w_c(25) had an interval of +-0.215; 48 cost 9 s of wall),
 # fewer where they are not.
 lengths: [25, 50, 75, 100, 125]
@@ -11,7 +11,8 @@ lengths: [25, 50, 75, 100, 125]
 # maximum (a checkpoint after every coarse discharge): at L = 75 ... 125 the whole drop of sigma_h
 # falls between two or three coarse points, and on the coarse grid alone one sample fitted spikes
 # (chi^2/dof 12-15) and lost w_c(100). Within 1.0 (four widths) measured no better on the same
-# discharges and costs twice as much (README, "The default run"; refinement.md of the verification).
+# discharges and costs twice as much (README, "What the default study gives"; refinement.md of the
+# verification). On the same coarse discharges with these widths: w_c at all five sizes.
 widths: {min: 1.0, max: 7.0, step: 0.5, refine: {step: 0.25, half_width: 0.5}}
 piles: {25: 48, 50: 32, 75: 24, 100: 16, 125: 8}
 # Piles per job, per L: a job's start-up (interpreter, imports, kernel cache: about 1.3 s) cost more

@@ -2,11 +2,11 @@
 # every pile is discharged on the 0.5 grid, then at the widths of the 0.25 grid within 1.0 of each
 # L's coarse sigma_h maximum (four per L).
 #     snakemake --workflow-profile profiles/slurm --configfile config/paper_refined.yaml --jobs 256
-# 95 core-hours (config/paper.yaml: 135), calibrated on a quiet-day default run of the 2-core AMD EPYC (README, "Paper scale").
-# What it gives up: Figs 2-4 have points every 0.5 away from each peak, not every 0.2. What it keeps
-# (results/verification/refinement.md, the same discharges for every grid): for 0.57x the discharge
-# CPU of the 0.2 grid, the w_c interval is 0.29 against its 0.26 at L = 50 (32 piles) and 0.22
-# against 0.33 at L = 75 (16 piles, too few to rank them).
+# 98 core-hours (config/paper.yaml: 136), calibrated on the sixteenth landing's default run of the
+# 2-core AMD EPYC (README, "Paper scale"). What it gives up: Figs 2-4 have points every 0.5 away from
+# each peak, not every 0.2. What it keeps (results/verification/refinement.md, the same discharges for
+# every grid): for 0.52-0.56x the discharge CPU of the 0.2 grid, the w_c interval is 0.44 against its
+# 0.47 at L = 50 (32 piles) and 0.74 against 0.84 at L = 75 (16 piles).
 lengths: [25, 50, 75, 100, 125]
 widths: {min: 1.0, max: 7.0, step: 0.5, refine: {step: 0.25, half_width: 1.0}}
 piles: {25: 10000, 50: 10000, 75: 5000, 100: 5000, 125: 1000}
