@@ -316,8 +316,16 @@ def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors(
     same = scatter_summary(banks.assign(w_c=[3.0, 3.0, 3.0], se=[0.1, 0.2, 0.3])).iloc[0]
     assert same["chi2_per_dof"] == 0.0 and same["p"] == pytest.approx(1.0)
     # one bank of the study: its w_c (L = 25 has a sigma_h peak inside the grid) and its interval
-    d = bank_discharges(25.0, 8, 3, [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0])
-    assert len(d) == 8 * 7 and set(d["seed"]) == {3}
+    # refined as the workflow refines a study's bank: the 0.25 widths within 0.5 of its own coarse
+    # sigma_h maximum, after the coarse grid (whose rows are those of the bank without refinement)
+    coarse = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]
+    d = bank_discharges(25.0, 8, 3, coarse, refine={"step": 0.25, "half_width": 0.5})
+    assert set(d["seed"]) == {3}
+    on_grid = d[d["w"].isin(coarse)]
+    assert len(on_grid) == 8 * 7
+    top = on_grid.groupby("w")["centre_height"].std().idxmax()
+    added = sorted(set(d["w"]) - set(coarse))
+    assert added == [w for w in (top - 0.25, top + 0.25) if 1.0 <= w <= 4.0] and len(d) == 8 * (7 + len(added))
     row = critical_width_of_bank(d, replicates=50)
     assert row["L"] == 25.0 and row["seed"] == 3 and row["piles"] == 8
     assert row["flag"] == "" and row["lo"] <= row["w_c"] <= row["hi"] and row["se"] > 0

@@ -538,8 +538,10 @@ def verification_critical_width_scatter_bank(
     deposition: dict,
     protocol: dict,
     out: str,
+    refine: dict | None = None,
 ) -> None:
-    """One independent bank of the scatter study, discharged at every width: its discharge rows."""
+    """One independent bank of the scatter study, discharged at every width and at the widths its
+    refinement (``widths.refine``, None: none) adds: its discharge rows."""
     from .verification.critical_width_scatter import bank_discharges
 
     d = bank_discharges(
@@ -550,6 +552,7 @@ def verification_critical_width_scatter_bank(
         make_params(physics),
         make_deposition(deposition),
         make_discharge(protocol),
+        refine,
     )
     log.info("critical_width_scatter L=%g seed=%d: %d discharges", length, seed, len(d))
     write_table(d, out)

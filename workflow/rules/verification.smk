@@ -354,6 +354,7 @@ rule verification_critical_width_scatter_bank:
         piles=lambda wc: study_piles("scatter", wc.L),
         seed=lambda wc: int(wc.seed),
         widths=[float(w) for w in WIDTHS],
+        refine=RESOLVED["widths"].get("refine"),
         physics=PHYSICS,
         deposition=DEPOSITION,
         protocol=DISCHARGE,

@@ -2,11 +2,11 @@
 
 Every w_c(L) carries a bootstrap interval over its piles, and every comparison of the time-step
 studies divides a difference of w_c by that error. One bank per seed (``piles`` at one L, each
-discharged at every width, the defaults of the study) gives independent estimates of the same
-w_c(L): if each bootstrap error is right, their scatter matches it, chi^2/dof = sum((w_c - mean)^2
-/ se^2) / (banks - 1) is near 1 and the standard deviation of the w_c over the banks is near the
-typical se. A ratio above one says by how much a z built on the bootstrap error overstates a
-difference.
+discharged at every width, the defaults of the study, then at the widths its refinement adds)
+gives independent estimates of the same w_c(L): if each bootstrap error is right, their scatter
+matches it, chi^2/dof = sum((w_c - mean)^2 / se^2) / (banks - 1) is near 1 and the standard
+deviation of the w_c over the banks is near the typical se. A ratio above one says by how much
+a z built on the bootstrap error overstates a difference.
 
 The banks' errors here are the bootstrap's own (``error_scale`` 1). Every other w_c of the package is
 widened by the ratio this study measures: the statistics stage by ``statistics.w_c_error_scale``, the
@@ -23,6 +23,7 @@ import numpy as np
 import pandas as pd
 
 from ..analysis import fits, statistics
+from ..analysis.refinement import coarse_sigma, refined_widths
 from ..deposition import DepositionProtocol, deposit
 from ..discharge import DischargeProtocol
 from ..params import Params
@@ -37,11 +38,24 @@ def bank_discharges(
     params: Params | None = None,
     deposition: DepositionProtocol | None = None,
     protocol: DischargeProtocol | None = None,
+    refine: dict | None = None,
 ) -> pd.DataFrame:
     """One bank of ``piles`` at L from ``seed``, every pile discharged at every width: the discharge
-    rows (the expensive half of the study; its w_c is read from them by :func:`critical_width_of_bank`)."""
+    rows (the expensive half of the study; its w_c is read from them by :func:`critical_width_of_bank`).
+
+    With ``refine`` ({step, half_width}: the configuration's ``widths.refine``) the bank is then
+    discharged at the widths its own coarse sigma_h adds, as the workflow's checkpoint adds them to
+    a study's bank: each bank is judged on the grid the study's w_c comes from."""
     bank = [deposit(float(length), int(seed), params, deposition, pile_id=k) for k in range(int(piles))]
-    d, _, error = _discharge_bank(bank, widths, None, protocol or DischargeProtocol())
+    protocol = protocol or DischargeProtocol()
+    d, _, error = _discharge_bank(bank, widths, None, protocol)
+    if not error and refine:
+        w, sigma = coarse_sigma(d, float(length))
+        _, added = refined_widths(
+            w, sigma, min(widths), max(widths), float(refine["step"]), float(refine["half_width"])
+        )
+        more, _, error = _discharge_bank(bank, added, None, protocol)
+        d = pd.concat([d, more], ignore_index=True)
     if error:
         raise RuntimeError(f"critical width scatter L={length:g} seed={seed}: {error}")
     return d.assign(seed=int(seed))
