@@ -36,7 +36,8 @@ def test_chunk_size_is_one_number_or_one_per_length():
 
 
 def test_the_default_study_gives_every_job_comparable_work():
-    # per L, so that the small sizes do not run a job (1.3 s of start-up) per eight 0.03-s discharges
+    # per L, so that the small sizes do not run a job (1.3 s of start-up) per eight 0.03-s discharges:
+    # every size runs all its piles in one job per width, the refinement's jobs included
     from pathlib import Path
 
     import yaml
@@ -44,8 +45,8 @@ def test_the_default_study_gives_every_job_comparable_work():
     from pilesim.config import chunk_size_for, length_chunks
 
     study = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "config.yaml").read_text())
-    assert [len(length_chunks(study, x)) for x in study["lengths"]] == [1, 1, 2, 2, 1]
-    assert chunk_size_for(study, 25) == study["piles"][25]
+    assert [len(length_chunks(study, x)) for x in study["lengths"]] == [1] * len(study["lengths"])
+    assert all(chunk_size_for(study, x) == study["piles"][x] for x in study["lengths"])
 
 
 def _config(**changes):
