@@ -493,7 +493,8 @@ def test_switching_the_refinement_on_in_a_finished_coarse_run_refines_it(project
 
     coarse = tmp_path / "coarse"
     shutil.copytree(project, coarse, symlinks=True)
-    cfg = variant(coarse, "coarse", lambda c: c["widths"].pop("refine"))
+    # refine: null, not left out: the default configuration's refinement would merge in
+    cfg = variant(coarse, "coarse", lambda c: c["widths"].update(refine=None))
     targets = [f"results/L{length}/refined_widths.json" for length in (10, 15)]
     snakemake(coarse, *targets, "--cores", "1", "--configfile", cfg)  # (--configfile takes every name after it)
     assert all(json.loads((coarse / t).read_text())["added"] == [] for t in targets)
