@@ -319,7 +319,8 @@ def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors(
     # refined as the workflow refines a study's bank: the 0.25 widths within 0.5 of its own coarse
     # sigma_h maximum, after the coarse grid (whose rows are those of the bank without refinement)
     coarse = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]
-    d = bank_discharges(25.0, 8, 3, coarse, refine={"step": 0.25, "half_width": 0.5})
+    grid = {"min": 1.0, "max": 4.0, "step": 0.5, "refine": {"step": 0.25, "half_width": 0.5}}
+    d = bank_discharges(25.0, 8, 3, coarse, refinement=grid)
     assert set(d["seed"]) == {3}
     on_grid = d[d["w"].isin(coarse)]
     assert len(on_grid) == 8 * 7

@@ -533,26 +533,26 @@ def verification_critical_width_scatter_bank(
     length: float,
     piles: int,
     seed: int,
-    widths: Sequence[float],
+    widths: dict,
     physics: dict,
     deposition: dict,
     protocol: dict,
     out: str,
-    refine: dict | None = None,
 ) -> None:
-    """One independent bank of the scatter study, discharged at every width and at the widths its
-    refinement (``widths.refine``, None: none) adds: its discharge rows."""
+    """One independent bank of the scatter study, discharged at every width of the configuration's
+    ``widths`` ({min, max, step, refine}) and at those its refinement adds: its discharge rows."""
+    from .analysis.refinement import width_grid
     from .verification.critical_width_scatter import bank_discharges
 
     d = bank_discharges(
         float(length),
         int(piles),
         int(seed),
-        widths,
+        width_grid(widths),
         make_params(physics),
         make_deposition(deposition),
         make_discharge(protocol),
-        refine,
+        widths,
     )
     log.info("critical_width_scatter L=%g seed=%d: %d discharges", length, seed, len(d))
     write_table(d, out)

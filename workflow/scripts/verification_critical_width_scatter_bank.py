@@ -12,5 +12,4 @@ with pipeline.logged(snakemake.log[0]):
         p.deposition,
         p.protocol,
         snakemake.output[0],
-        p.refine,
     )

@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from ..analysis import fits, statistics
-from ..analysis.refinement import coarse_sigma, refined_widths
+from ..analysis.refinement import refine_grid
 from ..deposition import DepositionProtocol, deposit
 from ..discharge import DischargeProtocol
 from ..params import Params
@@ -38,22 +38,20 @@ def bank_discharges(
     params: Params | None = None,
     deposition: DepositionProtocol | None = None,
     protocol: DischargeProtocol | None = None,
-    refine: dict | None = None,
+    refinement: dict | None = None,
 ) -> pd.DataFrame:
     """One bank of ``piles`` at L from ``seed``, every pile discharged at every width: the discharge
     rows (the expensive half of the study; its w_c is read from them by :func:`critical_width_of_bank`).
 
-    With ``refine`` ({step, half_width}: the configuration's ``widths.refine``) the bank is then
-    discharged at the widths its own coarse sigma_h adds, as the workflow's checkpoint adds them to
-    a study's bank: each bank is judged on the grid the study's w_c comes from."""
+    With ``refinement`` (the configuration's ``widths``: {min, max, step, refine}) the bank is then
+    discharged at the widths its own coarse sigma_h adds, by the checkpoint's own rule
+    (:func:`pilesim.analysis.refinement.refine_grid`): each bank is judged on the grid the study's
+    w_c comes from."""
     bank = [deposit(float(length), int(seed), params, deposition, pile_id=k) for k in range(int(piles))]
     protocol = protocol or DischargeProtocol()
     d, _, error = _discharge_bank(bank, widths, None, protocol)
-    if not error and refine:
-        w, sigma = coarse_sigma(d, float(length))
-        _, added = refined_widths(
-            w, sigma, min(widths), max(widths), float(refine["step"]), float(refine["half_width"])
-        )
+    if not error and refinement:
+        _, _, _, added = refine_grid(d, float(length), refinement)
         more, _, error = _discharge_bank(bank, added, None, protocol)
         d = pd.concat([d, more], ignore_index=True)
     if error:
