@@ -6,7 +6,10 @@
 lengths: [25, 50, 75, 100, 125]
 widths: {min: 1.0, max: 7.0, step: 0.2, refine: null}  # the paper's grid: no refinement (the default's would merge in)
 piles: {25: 600, 50: 400, 75: 300, 100: 60, 125: 30}
-chunk_size: 10
+# Piles per job, per L, from `python -m pilesim.cost --configfile config/midsize.yaml --cores 16
+# --group-size 1` (suggested_chunking; a local run groups no jobs): 257 jobs instead of 4 449, whose
+# start-ups (about 1.1 s each) were a quarter of the study's 5.6 core-hours. Chunking enters no result.
+chunk_size: {25: 600, 50: 200, 75: 100, 100: 60, 125: 30}
 seed: 2010
 figures:
   fig1: {length: 75}

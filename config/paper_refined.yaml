@@ -10,7 +10,9 @@
 lengths: [25, 50, 75, 100, 125]
 widths: {min: 1.0, max: 7.0, step: 0.5, refine: {step: 0.25, half_width: 1.0}}
 piles: {25: 10000, 50: 10000, 75: 5000, 100: 5000, 125: 1000}
-chunk_size: 100
+# Piles per job, per L, from `python -m pilesim.cost --configfile config/paper_refined.yaml --cores 256`
+# (suggested_chunking; config/paper.yaml says why): 0.39 h on 256 cores instead of 3.1 h.
+chunk_size: {25: 1000, 50: 125, 75: 50, 100: 20, 125: 10}
 seed: 2010
 figures:
   fig1: {length: 75}

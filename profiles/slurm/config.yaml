@@ -20,25 +20,27 @@ default-resources:
   mem_mb: 1000
   cpus_per_task: 1
 
-# Derived from the benchmark files of the default run (python -m pilesim.cost prints
-# them for any configuration): per pile, deposition takes ~1 s (L=25), ~3.5 s (L=50),
-# ~9 s (L=75) and grows ~L^2.2; a discharge ~0.1 / 0.35 / 1.1 s; peak RSS ~250 MB.
-# Sized for config/paper.yaml (100 piles per chunk, L up to 125).
+# From `python -m pilesim.cost --configfile config/paper.yaml --cores 256` calibrated on the
+# default run (suggested_set_resources: the longest job of each kind with a 3x margin). Per pile,
+# a deposition takes ~0.4 s at L = 25, ~2.5 s at 50, ~7 s at 75, ~14 s at 100 and ~24 s at 125; a
+# discharge 0.03-3 s by L and w; peak RSS ~270 MB. paper.yaml sizes its chunks per L so that every
+# job carries about the same work (its longest deposition chunk ~10 min, discharge chunk ~1 min).
 set-resources:
   deposit_compile_kernels:
     runtime: 15
     mem_mb: 1000
   deposit_chunk:
-    runtime: 240             # 100 piles at L = 125: ~1 h predicted, 4x margin
+    runtime: 60              # paper.yaml: ~10 min predicted, 6x margin
     mem_mb: 2000
   discharge_chunk:
-    runtime: 20              # per chunk; a group of 20 gets 20x this
+    runtime: 10              # per chunk (paper.yaml: ~1 min); a group of 20 gets 20x this
     mem_mb: 1000
   discharge_snapshot:
     runtime: 15
 
-# One cluster job runs 20 discharge chunks one after the other (tens of minutes at
-# paper scale instead of seconds), on one core.
+# One cluster job runs 20 discharge chunks one after the other (some 15-20 min at paper
+# scale instead of a minute), on one core. Groups mix chunks of any L, which is why paper.yaml's
+# chunks carry equal work: with 100 piles at every L a group of L = 125 chunks took 2.2 h.
 groups:
   discharge_chunk: discharges
 group-components:

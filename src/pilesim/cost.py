@@ -168,7 +168,56 @@ def widths_at(config: dict, cal: Calibration, length: float) -> list[float]:
     return sorted(grid + added)
 
 
-def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) -> dict:
+def _key(length: float) -> int | float:
+    """A length as the configuration writes it (25, not 25.0)."""
+    return int(length) if float(length).is_integer() else float(length)
+
+
+def _divisors(n: int) -> list[int]:
+    return [k for k in range(1, n + 1) if n % k == 0]
+
+
+def _sizes_within(config: dict, cal: Calibration, group_size: int, seconds: float) -> dict[float, int]:
+    """At each L, the largest divisor of its piles whose deposition chunk and one group of its
+    costliest discharge chunks fit in ``seconds`` (at least one pile)."""
+    sizes = {}
+    for length in config["lengths"]:
+        length = float(length)
+        widths = widths_at(config, cal, length)
+        per_pile = cal.deposit_per_pile(length) + group_size * max(cal.discharge_per_pile(length, w) for w in widths)
+        fixed = (1 + group_size) * cal.overhead
+        fits = [k for k in _divisors(piles_for(config, length)) if k * per_pile + fixed <= seconds]
+        sizes[length] = max(fits) if fits else 1
+    return sizes
+
+
+def suggested_chunk_sizes(config: dict, cal: Calibration, cores: int, group_size: int = 20) -> dict[float, int]:
+    """Piles per job at each L for ``cores`` cores: the fewest jobs whose critical path stays within
+    the study's throughput time (its core-hours over the cores).
+
+    The critical path is one deposition chunk followed by one cluster job of ``group_size`` discharge
+    chunks (the profile's group-components, which groups chunks of any L, so of the costliest width;
+    1 for a run without groups). At each L the chunk is the largest divisor of its piles whose
+    deposition and group fit in that time: one global group size then suits every L, because every
+    L's chunk carries about the same work. Fewer, larger jobs where piles are cheap save start-ups;
+    smaller ones where they are dear keep the cores busy to the end. The throughput time depends on
+    the jobs' start-ups, so the sizes are iterated to a fixed point (the best wall time seen if the
+    sizes alternate)."""
+    chunked = config
+    best = None
+    for _ in range(6):
+        throughput = predict(chunked, cal, cores, group_size, suggest=False)["core_hours"] * 3600.0 / cores
+        sizes = _sizes_within(config, cal, group_size, throughput)
+        chunked = {**config, "chunk_size": {_key(x): k for x, k in sizes.items()}}
+        wall = predict(chunked, cal, cores, group_size, suggest=False)["wall_hours_on_cores"]
+        if best is not None and sizes == best[1]:
+            break
+        if best is None or wall < best[0]:
+            best = (wall, sizes)
+    return best[1]
+
+
+def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20, suggest: bool = True) -> dict:
     per_length = []
     core_s = 0.0
     longest_deposit = 0.0
@@ -223,6 +272,17 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) ->
             else 1000,
         },
     }
+    chunking = None
+    if suggest:
+        sizes = suggested_chunk_sizes(config, cal, cores, group_size)
+        alt = predict({**config, "chunk_size": {_key(x): k for x, k in sizes.items()}}, cal, cores, group_size, False)
+        chunking = {
+            "chunk_size": {_key(x): k for x, k in sizes.items()},
+            "core_hours": alt["core_hours"],
+            "wall_hours_on_cores": alt["wall_hours_on_cores"],
+            "critical_path_hours": alt["critical_path_hours"],
+            "jobs": alt["jobs"],
+        }
     return {
         "core_hours": core_s / 3600,
         "wall_hours_on_cores": max(core_s / cores, critical_path) / 3600,
@@ -234,6 +294,8 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20) ->
         "results_GB": rows * cal.result_bytes_per_row / 1e9,
         "per_length": per_length,
         "suggested_set_resources": suggested,
+        # the configuration with the chunk sizes that fit this many cores (suggested_chunk_sizes)
+        "suggested_chunking": chunking,
         "calibration": {
             "deposit_cost_exponent": cal.deposit_exponent,
             "grains_exponent": cal.grains_exponent,
