@@ -14,6 +14,7 @@ the work inside it.
 from __future__ import annotations
 
 import argparse
+import functools
 import glob
 import json
 import math
@@ -70,9 +71,13 @@ def discharge_wall_model(discharges: pd.DataFrame):
         curves[float(length)] = (m.index.to_numpy(float), m.to_numpy(float))
     lengths = sorted(curves)
 
+    @functools.cache
+    def law_at(w: float):
+        # one fit per width: the chunking advice asks for the same widths many times
+        return _power_law(lengths, [float(np.interp(w, *curves[c])) for c in lengths])[0]
+
     def wall(length: float, w: float) -> float:
-        at_w = [float(np.interp(float(w), *curves[c])) for c in lengths]
-        return _power_law(lengths, at_w)[0](length)
+        return law_at(float(w))(length)
 
     return wall
 
