@@ -79,3 +79,46 @@ def test_a_finite_fit_whose_critical_width_runs_off_locates_none():
     assert "runs off" in cl.verdict(cl.FINITE, 0.999, located=False)
     assert cl.verdict(cl.VANISHING, 0.3, located=True) == "vanishing form weakly preferred"
     assert cl.verdict(cl.FINITE, 0.9999, located=True) == "finite form decisively preferred"
+
+
+def test_each_stage_reports_its_own_time_step_against_the_bound():
+    from pilesim.beyond import stage_steps
+    from pilesim.params import Params
+
+    bound = Params().stability_bound()
+    cfg = {"params": {}, "deposition": {"rain_dt_safety": 0.12, "relax_dt_safety": None}, "discharge": {}}
+    steps = stage_steps(cfg)
+    assert steps["rain"] == pytest.approx(0.12 * bound)
+    assert steps["relaxation"] == pytest.approx(Params().dt_safety * bound)  # a stage naming none: the base step
+    assert steps["discharge"] == pytest.approx(0.32 * bound)  # the package default
+    # a wider size distribution has a lighter grain, so a smaller bound and step at the same fraction
+    wide = stage_steps({**cfg, "params": {"diameter_min": 0.6, "diameter_max": 1.4}})
+    assert wide["rain"] < steps["rain"]
+    # an explicit dt is every stage's
+    assert set(stage_steps({**cfg, "params": {"dt": 1e-3}}).values()) == {1e-3}
+
+
+def test_findings_flag_an_interval_that_misses_its_own_estimate():
+    from pilesim.beyond import findings
+
+    scen = pd.DataFrame(
+        [
+            {"study": "base", "label": "base (d ± 5 %)", "w_c_inf": 5.0, "w_c_inf_lo": 4.8, "w_c_inf_hi": 5.2}
+            | {f"dt_{s}_over_bound": v for s, v in zip(("rain", "relaxation", "discharge"), (0.12, 0.24, 0.32))}
+        ]
+    )
+    piles = pd.DataFrame({"study": ["base"] * 3, "psi6_mean": [0.7, 0.75, 0.8]})
+    common = {"study": "base", "model": cl.FINITE, "finite_weight": 1.0, "verdict": "v", "preferred": cl.FINITE}
+    forms = pd.DataFrame(
+        [
+            common | {"L": 25.0, "quantity": "mean_size", "w_c": 98.0, "w_c_lo": 83.7, "w_c_hi": 126.8},
+            common
+            | {"L": 50.0, "quantity": "mean_size", "w_c": 122.3, "w_c_lo": 123.2, "w_c_hi": 170.3}
+            | {"finite_w_c_located": False},
+        ]
+    ).fillna({"finite_w_c_located": False})
+    arches = pd.DataFrame({"clogged": [0], "with_arch": [0], "arch_span_over_w": [np.nan]})
+    text = findings(scen, piles, forms, arches)
+    assert "| 0.12, 0.24, 0.32 |" in text
+    assert "98.00 [83.70, 126.80] |" in text and "122.30 [123.20, 170.30] † |" in text
+    assert "† 1 bootstrap interval(s) miss their own estimate" in text and "1 of them locate no w_c" in text

@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from .analysis import clogging, order
-from .config import make_params
+from .config import make_deposition, make_discharge, make_params
 from .io import read_bank, read_json, read_table, read_tables, read_yaml, write_csv, write_text
 
 
@@ -25,12 +25,31 @@ def _label(name: str, cfg: dict) -> str:
     return f"{name} (d ± {100 * spread:.0f} %)"
 
 
+STAGES = ("rain", "relaxation", "discharge")
+
+
+def stage_steps(cfg: dict) -> dict[str, float]:
+    """Each stage's time step (rain, relaxation, discharge) in a resolved configuration: every stage
+    runs at its own fraction of the stability bound (None: the base ``params.dt_safety``); an
+    explicit ``params.dt`` sets them all."""
+    params = make_params(cfg["params"])
+    deposition, discharge = make_deposition(cfg.get("deposition")), make_discharge(cfg.get("discharge"))
+    safeties = (deposition.rain_dt_safety, deposition.relax_dt_safety, discharge.dt_safety)
+    return {
+        stage: params.time_step() if safety is None else params.replace(dt_safety=float(safety)).time_step()
+        for stage, safety in zip(STAGES, safeties)
+    }
+
+
 def scenario_table(studies: dict[str, dict]) -> pd.DataFrame:
-    """Per study and L: the size distribution, the time step against its bound, N, w_c(L); and w_c(inf)."""
+    """Per study and L: the size distribution, each stage's time step against the bound of the
+    lightest grain, N, w_c(L); and w_c(inf)."""
     rows = []
     for name, files in studies.items():
         cfg = read_yaml(files["config"])
         params = make_params(cfg["params"])
+        steps = stage_steps(cfg)
+        bound = params.stability_bound()
         peaks = read_table(files["peaks"]).set_index("L")
         crit = read_json(files["critical"])
         banks = read_tables(files["banks"])
@@ -42,9 +61,9 @@ def scenario_table(studies: dict[str, dict]) -> pd.DataFrame:
                     "label": _label(name, cfg),
                     "diameter_min": params.diameter_min,
                     "diameter_max": params.diameter_max,
-                    "dt": params.time_step(),
-                    "stability_bound": params.stability_bound(),
-                    "dt_over_bound": params.time_step() / params.stability_bound(),
+                    "stability_bound": bound,
+                    **{f"dt_{stage}": steps[stage] for stage in STAGES},
+                    **{f"dt_{stage}_over_bound": steps[stage] / bound for stage in STAGES},
                     "L": float(length),
                     "piles": len(g),
                     "N_mean": float(g["N"].mean()),
@@ -128,7 +147,7 @@ def findings(scen: pd.DataFrame, piles: pd.DataFrame, forms: pd.DataFrame, arche
     lines += [
         "## Size dispersion and crystalline order",
         "",
-        "| study | w_c(∞) [95 %] | mean \\|ψ₆\\| of the bank piles | Δt / bound |",
+        "| study | w_c(∞) [95 %] | mean \\|ψ₆\\| of the bank piles | Δt / bound: rain, relaxation, discharge |",
     ]
     lines += ["|---|---|---|---|"]
     for study, g in scen.groupby("study", sort=False):
@@ -137,19 +156,50 @@ def findings(scen: pd.DataFrame, piles: pd.DataFrame, forms: pd.DataFrame, arche
         lines.append(
             f"| {r['label']} | {r['w_c_inf']:.2f} [{r['w_c_inf_lo']:.2f}, {r['w_c_inf_hi']:.2f}] | "
             f"{p.mean():.3f} ± {p.std(ddof=1) / np.sqrt(max(len(p), 1)):.3f} ({len(p)} piles) | "
-            f"{r['dt_over_bound']:.3f} |"
+            + ", ".join(f"{r[f'dt_{stage}_over_bound']:.2f}" for stage in STAGES)
+            + " |"
         )
     lines += ["", "## Finite or vanishing critical width", ""]
     lines += [
         "| study | L | quantity | verdict | Akaike weight of the finite form | finite w_c [95 %] |",
         "|---|---|---|---|---|---|",
     ]
+    outside, unlocated, not_preferred = 0, 0, 0
     for (study, length, quantity), g in forms.groupby(["study", "L", "quantity"], sort=False):
         f = g[g["model"] == clogging.FINITE].iloc[0]
+        # a percentile interval that misses its own estimate: the replicates' fits do not scatter
+        # about the sample's (a fit the resampling pushes one way); flagged, not hidden
+        mark = "" if f["w_c_lo"] <= f["w_c"] <= f["w_c_hi"] or np.isnan(f["w_c_lo"]) else " †"
+        outside += bool(mark)
+        unlocated += bool(mark) and not bool(f["finite_w_c_located"])
+        not_preferred += bool(mark) and bool(f["finite_w_c_located"]) and f["preferred"] != clogging.FINITE
         lines.append(
             f"| {study} | {length:g} | {quantity} | {f['verdict']} | {f['finite_weight']:.3f} | "
-            f"{f['w_c']:.2f} [{f['w_c_lo']:.2f}, {f['w_c_hi']:.2f}] |"
+            f"{f['w_c']:.2f} [{f['w_c_lo']:.2f}, {f['w_c_hi']:.2f}]{mark} |"
         )
+    if outside:
+        lines += [
+            "",
+            f"† {outside} bootstrap interval(s) miss their own estimate: the replicates' fits of the finite "
+            "form do not scatter about the sample's. "
+            + " ".join(
+                part
+                for count, part in (
+                    (
+                        unlocated,
+                        f"{unlocated} of them locate no w_c (it runs off beyond the widths, where the "
+                        "likelihood is flat).",
+                    ),
+                    (not_preferred, f"{not_preferred} of them belong to a finite form the data do not prefer."),
+                    (
+                        outside - unlocated - not_preferred,
+                        f"{outside - unlocated - not_preferred} of them are "
+                        "preferred and located: read their interval, not their value.",
+                    ),
+                )
+                if count
+            ),
+        ]
     lines += ["", "## Blocking arches", ""]
     a = arches[arches["clogged"] > 0]
     if len(a):
