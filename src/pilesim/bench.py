@@ -144,6 +144,12 @@ def _worktree(rev: str):
                 ).stdout.strip()
                 for label, tree in (("old", old), ("new", repo))
             }
+            # the new side runs this checkout as it is: say so only when its package has uncommitted edits
+            dirty = subprocess.run(
+                ["git", "-C", str(repo), "status", "--porcelain", "--", "src"], capture_output=True, text=True
+            ).stdout.strip()
+            if dirty:
+                commits["new"] += " (+ uncommitted changes in src/)"
             yield old, repo, commits
         finally:
             subprocess.run(["git", "-C", str(repo), "worktree", "remove", "--force", str(old)], check=False)
@@ -166,7 +172,7 @@ def _old_and_new(rev: str, commits: dict, values: dict[str, list[float]], key: s
     """The two sides of a comparison in turn (median and runs of ``key``), and the new/old ratio of each pair."""
     sides = {
         "old": {"revision": rev, "commit": commits["old"]},
-        "new": {"commit": commits["new"] + " (+ working tree)"},
+        "new": {"commit": commits["new"]},
     }
     for label, side in sides.items():
         side[key] = statistics.median(values[label])
