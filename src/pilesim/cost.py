@@ -178,6 +178,11 @@ def _key(length: float) -> int | float:
     return int(length) if float(length).is_integer() else float(length)
 
 
+def with_chunk_sizes(config: dict, sizes: dict[float, int]) -> dict:
+    """The configuration with ``chunk_size`` set per L to ``sizes``."""
+    return {**config, "chunk_size": {_key(x): k for x, k in sizes.items()}}
+
+
 def _divisors(n: int) -> list[int]:
     return [k for k in range(1, n + 1) if n % k == 0]
 
@@ -208,17 +213,16 @@ def suggested_chunk_sizes(config: dict, cal: Calibration, cores: int, group_size
     smaller ones where they are dear keep the cores busy to the end. The throughput time depends on
     the jobs' start-ups, so the sizes are iterated to a fixed point (the best wall time seen if the
     sizes alternate)."""
-    chunked = config
-    best = None
+    out = predict(config, cal, cores, group_size, suggest=False)
+    best, tried = None, []
     for _ in range(6):
-        throughput = predict(chunked, cal, cores, group_size, suggest=False)["core_hours"] * 3600.0 / cores
-        sizes = _sizes_within(config, cal, group_size, throughput)
-        chunked = {**config, "chunk_size": {_key(x): k for x, k in sizes.items()}}
-        wall = predict(chunked, cal, cores, group_size, suggest=False)["wall_hours_on_cores"]
-        if best is not None and sizes == best[1]:
+        sizes = _sizes_within(config, cal, group_size, out["core_hours"] * 3600.0 / cores)
+        if sizes in tried:  # a fixed point, or sizes that alternate
             break
-        if best is None or wall < best[0]:
-            best = (wall, sizes)
+        tried.append(sizes)
+        out = predict(with_chunk_sizes(config, sizes), cal, cores, group_size, suggest=False)
+        if best is None or out["wall_hours_on_cores"] < best[0]:
+            best = (out["wall_hours_on_cores"], sizes)
     return best[1]
 
 
@@ -279,10 +283,10 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20, su
     }
     chunking = None
     if suggest:
-        sizes = suggested_chunk_sizes(config, cal, cores, group_size)
-        alt = predict({**config, "chunk_size": {_key(x): k for x, k in sizes.items()}}, cal, cores, group_size, False)
+        chunked = with_chunk_sizes(config, suggested_chunk_sizes(config, cal, cores, group_size))
+        alt = predict(chunked, cal, cores, group_size, suggest=False)
         chunking = {
-            "chunk_size": {_key(x): k for x, k in sizes.items()},
+            "chunk_size": chunked["chunk_size"],
             "core_hours": alt["core_hours"],
             "wall_hours_on_cores": alt["wall_hours_on_cores"],
             "critical_path_hours": alt["critical_path_hours"],
