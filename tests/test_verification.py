@@ -234,6 +234,32 @@ def test_a_refined_grid_finds_the_fine_grids_peak_with_fewer_discharges():
     assert "| 25 | refined |" in refinement_markdown(t.reset_index())
 
 
+def test_bank_shifts_set_each_grid_against_the_reference_on_the_same_bank():
+    from pilesim.verification.refinement import bank_shifts, bank_shifts_markdown
+
+    # three banks whose w_c scatters by 0.3 between banks; grid "moved" sits 0.1 above the
+    # reference on every bank, grid "noisy" +-0.05 about it: a shift, and a scatter with no shift
+    ref = [3.0, 3.3, 3.6]
+    rows = []
+    for seed, w in zip((1, 2, 3), ref):
+        for grid, wc, cpu in (("uniform_0.2", w, 2.0), ("moved", w + 0.1, 1.0), ("noisy", w + 0.05 * (seed - 2), 1.0)):
+            rows.append(
+                {"L": 50.0, "piles": 8, "grid": grid, "seed": seed, "widths": 9, "cpu_s_per_pile": cpu, "w_c": wc}
+                | {"interval": 0.2, "chi2_per_dof": 1.0}
+            )
+    t = bank_shifts(pd.DataFrame(rows)).set_index("grid")
+    assert t.loc["uniform_0.2", "shift_mean"] == 0.0 and t.loc["uniform_0.2", "cpu_over_reference"] == 1.0
+    assert t.loc["moved", "shift_mean"] == pytest.approx(0.1) and t.loc["moved", "shift_sd"] == pytest.approx(
+        0.0, abs=1e-12
+    )
+    assert t.loc["noisy", "shift_mean"] == pytest.approx(0.0, abs=1e-12)
+    assert t.loc["noisy", "shift_se"] == pytest.approx(0.05 / np.sqrt(3))
+    # the banks' own scatter is w_c's, not the shift's
+    assert t.loc["moved", "w_c_sd_over_banks"] == pytest.approx(0.3)
+    assert t.loc["moved", "cpu_over_reference"] == 0.5 and (t["banks"] == 3).all()
+    assert "| 50 (8), 3 | moved | 9 | 0.50 | +0.100 ± 0.000" in bank_shifts_markdown(t.reset_index(), "uniform_0.2")
+
+
 def test_the_defaults_are_compared_with_every_stage_at_the_finest_step():
     from pilesim.verification.dt_observables import defaults_dt_observables, verdict
 

@@ -4,11 +4,17 @@ its peak fit, against the CPU of the discharges, for uniform grids and refined o
 One bank per L is discharged at the union of every grid compared; each grid's statistics use
 its own widths only, so the grids are compared on the same piles and the same discharges. A
 refined grid's added widths are chosen, as in the workflow, from sigma_h of its own coarse grid.
+
+``python -m pilesim.verification.refinement`` repeats the study on independent banks (one per seed)
+and sets every grid's w_c against a reference grid's on the same discharges: whether a grid moves
+w_c (the mean shift over banks, with its standard error) or only scatters it.
 """
 
 from __future__ import annotations
 
+import argparse
 import time
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pandas as pd
@@ -114,3 +120,95 @@ def refinement_markdown(table: pd.DataFrame) -> str:
                 f"{r.w_c:.3f} [{r.w_c_lo:.3f}, {r.w_c_hi:.3f}] | {r.interval:.3f} | {r.chi2_per_dof:.2f} | {r.flag} |"
             )
     return "\n".join(lines) + "\n"
+
+
+def bank_shifts(table: pd.DataFrame, reference: str = "uniform_0.2") -> pd.DataFrame:
+    """Per L and grid, over the banks (``seed``) of ``table``: w_c minus the reference grid's on the
+    same bank (mean, its standard error, sd, range), w_c's own sd over banks, the median interval
+    and chi^2/dof, and the CPU per pile relative to the reference (median over banks)."""
+    rows = []
+    for length, g in table.groupby("L"):
+        ref = g[g["grid"] == reference].set_index("seed")
+        for grid, x in g.groupby("grid", sort=False):
+            x = x.set_index("seed")
+            shift = (x["w_c"] - ref["w_c"]).dropna()
+            banks = len(shift)
+            rows.append(
+                {
+                    "L": length,
+                    "piles": int(x["piles"].iloc[0]),
+                    "grid": grid,
+                    "banks": banks,
+                    "widths": int(x["widths"].median()),
+                    "cpu_over_reference": float((x["cpu_s_per_pile"] / ref["cpu_s_per_pile"]).median()),
+                    "shift_mean": float(shift.mean()) if banks else np.nan,
+                    "shift_se": float(shift.std(ddof=1) / np.sqrt(banks)) if banks > 1 else np.nan,
+                    "shift_sd": float(shift.std(ddof=1)) if banks > 1 else np.nan,
+                    "shift_min": float(shift.min()) if banks else np.nan,
+                    "shift_max": float(shift.max()) if banks else np.nan,
+                    "w_c_sd_over_banks": float(x["w_c"].std(ddof=1)) if len(x) > 1 else np.nan,
+                    "interval_median": float(x["interval"].median()),
+                    "chi2_per_dof_median": float(x["chi2_per_dof"].median()),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def bank_shifts_markdown(shifts: pd.DataFrame, reference: str) -> str:
+    lines = [
+        f"| L (piles), banks | grid | widths | CPU / {reference} | w_c − {reference}'s: mean ± se (sd; range) "
+        "| w_c sd over banks | interval, median | χ²/dof, median |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in shifts.itertuples():
+        shift = (
+            "—"
+            if r.grid == reference
+            else f"{r.shift_mean:+.3f} ± {r.shift_se:.3f} ({r.shift_sd:.3f}; {r.shift_min:+.2f} … {r.shift_max:+.2f})"
+        )
+        lines.append(
+            f"| {r.L:g} ({r.piles}), {r.banks} | {r.grid} | {r.widths} | {r.cpu_over_reference:.2f} | {shift} | "
+            f"{r.w_c_sd_over_banks:.3f} | {r.interval_median:.2f} | {r.chi2_per_dof_median:.1f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _one_bank(job: tuple[float, int, int, dict, int]) -> pd.DataFrame:
+    length, piles, seed, grids, replicates = job
+    table = refinement_study({length: piles}, grids, seed, replicates)
+    table["seed"] = seed
+    return table
+
+
+def main(argv: list[str] | None = None) -> int:
+    from .settings import VerificationSettings
+
+    ap = argparse.ArgumentParser(prog="python -m pilesim.verification.refinement", description=__doc__.splitlines()[0])
+    ap.add_argument("--lengths", type=float, nargs="+", default=[50.0, 75.0])
+    ap.add_argument("--piles", type=int, nargs="+", default=[32, 16], help="piles of each bank, one per L")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[11, 12, 13, 14, 15, 16], help="one bank per seed and L")
+    ap.add_argument("--reference", default="uniform_0.2", help="the grid every other is set against")
+    ap.add_argument("--replicates", type=int, default=200, help="bootstrap replicates of each w_c interval")
+    ap.add_argument("--jobs", type=int, default=1, help="banks run at once, one process each")
+    ap.add_argument("--out", help="write the per-bank table (CSV) here")
+    args = ap.parse_args(argv)
+    if len(args.piles) != len(args.lengths):
+        ap.error("--piles needs one number per --lengths")
+    grids = VerificationSettings().refine_grids
+    if args.reference not in grids:
+        ap.error(f"--reference {args.reference!r} is none of the grids: {', '.join(grids)}")
+    # compile (or load) the kernels once, before the banks fan out, so no two processes write the cache
+    discharge(deposit(3.0, 0, Params()), 1.0)
+    jobs = [
+        (float(L), int(n), int(s), grids, args.replicates) for L, n in zip(args.lengths, args.piles) for s in args.seeds
+    ]
+    with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        table = pd.concat(list(pool.map(_one_bank, jobs)), ignore_index=True)
+    if args.out:
+        table.to_csv(args.out, index=False)
+    print(bank_shifts_markdown(bank_shifts(table, args.reference), args.reference), end="")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
