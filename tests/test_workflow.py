@@ -280,17 +280,17 @@ def cost_prediction(project, name: str, *options: str) -> dict:
 
 
 def test_cost_model_predicts_the_refined_paper_grid_cheaper_with_its_refined_widths(project):
-    full, refined = cost_prediction(project, "paper.yaml"), cost_prediction(project, "paper_refined.yaml")
-    # the 13 widths of the 0.5 grid and up to four of the 0.25 grid within 1.0 of each L's peak, as
-    # predicted from this run's peaks (a peak at the grid's edge adds fewer)
+    refined, uniform = cost_prediction(project, "paper.yaml"), cost_prediction(project, "paper_uniform.yaml")
+    # the 13 widths of the 0.5 grid and the two of the 0.25 grid beside each L's peak, as predicted
+    # from this run's peaks (a peak at the grid's edge adds one)
     per = refined["per_length"]
-    assert all(13 <= p["widths"] <= 17 for p in per) and any(p["widths"] > 13 for p in per)
+    assert all(13 <= p["widths"] <= 15 for p in per) and any(p["widths"] > 13 for p in per)
     assert refined["discharges"] == sum(p["piles"] * p["widths"] for p in per)
-    assert refined["core_hours"] < full["core_hours"]
+    assert refined["core_hours"] < uniform["core_hours"]
 
 
 def test_cost_model_predicts_the_paper_scale_from_this_run(project):
-    out = cost_prediction(project, "paper.yaml", "--cores", "128")
+    out = cost_prediction(project, "paper_uniform.yaml", "--cores", "128")
     assert out["discharges"] == (10000 * 2 + 5000 * 2 + 1000) * 31
     assert out["core_hours"] > 0 and out["wall_hours_on_cores"] >= out["core_hours"] / 128
     assert [p["L"] for p in out["per_length"]] == [25.0, 50.0, 75.0, 100.0, 125.0]

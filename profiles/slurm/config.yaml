@@ -24,13 +24,13 @@ default-resources:
 # default run (suggested_set_resources: the longest job of each kind with a 3x margin). Per pile,
 # a deposition takes ~0.4 s at L = 25, ~2.5 s at 50, ~7 s at 75, ~14 s at 100 and ~24 s at 125; a
 # discharge 0.03-3 s by L and w; peak RSS ~270 MB. paper.yaml sizes its chunks per L so that every
-# job carries about the same work (its longest deposition chunk ~10 min, discharge chunk ~1 min).
+# job carries about the same work (its longest deposition chunk ~7 min, discharge chunk ~1 min).
 set-resources:
   deposit_compile_kernels:
     runtime: 15
     mem_mb: 1000
   deposit_chunk:
-    runtime: 60              # paper.yaml: ~10 min predicted, 6x margin
+    runtime: 60              # paper.yaml: ~7 min predicted (paper_uniform.yaml ~10), 6x margin or more
     mem_mb: 2000
   discharge_chunk:
     runtime: 10              # per chunk (paper.yaml: ~1 min); a group of 20 gets 20x this
