@@ -35,10 +35,7 @@ def stage_steps(cfg: dict) -> dict[str, float]:
     params = make_params(cfg["params"])
     deposition, discharge = make_deposition(cfg.get("deposition")), make_discharge(cfg.get("discharge"))
     safeties = (deposition.rain_dt_safety, deposition.relax_dt_safety, discharge.dt_safety)
-    return {
-        stage: params.time_step() if safety is None else params.replace(dt_safety=float(safety)).time_step()
-        for stage, safety in zip(STAGES, safeties)
-    }
+    return {stage: params.at_dt_safety(safety).time_step() for stage, safety in zip(STAGES, safeties)}
 
 
 def scenario_table(studies: dict[str, dict]) -> pd.DataFrame:

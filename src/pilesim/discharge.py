@@ -175,10 +175,7 @@ def _check_width(w) -> float:
 def discharge_params(pile: Pile, params: Params | None, protocol: DischargeProtocol) -> Params:
     """The Params a discharge runs with: ``params`` (None: the pile's own), with the protocol's
     dt_safety if it sets one (an explicit ``Params.dt`` still wins, as everywhere)."""
-    params = pile.params if params is None else params
-    if protocol.dt_safety is not None:
-        params = params.replace(dt_safety=float(protocol.dt_safety))
-    return params
+    return (pile.params if params is None else params).at_dt_safety(protocol.dt_safety)
 
 
 def discharge(

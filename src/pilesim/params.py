@@ -119,6 +119,11 @@ class Params:
     def replace(self, **changes: Any) -> Params:
         return dataclasses.replace(self, **changes)
 
+    def at_dt_safety(self, dt_safety: float | None) -> Params:
+        """These Params with a stage's own ``dt_safety`` (None: the base one); an explicit ``dt``
+        still wins in :meth:`time_step`."""
+        return self if dt_safety is None else self.replace(dt_safety=float(dt_safety))
+
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
 
