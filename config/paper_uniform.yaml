@@ -1,6 +1,6 @@
 # The paper's statistics (Magalhaes, Moreira & Atman) on the paper's own uniform 0.2 width grid:
-# 961 000 discharges, about 1.45x the cost of config/paper.yaml (the same piles, the 0.2 grid only
-# within 1.0 of each sigma_h peak). For Figs 2-4 with a point every 0.2 at every width.
+# 961 000 discharges, about 1.5x the core-hours of config/paper.yaml (the same piles on the 0.5 grid,
+# with the 0.25 widths beside each sigma_h peak). For Figs 2-4 with a point every 0.2 at every width.
 # Everything not written here takes the package default (results/config_used.yaml).
 lengths: [25, 50, 75, 100, 125]
 widths: {min: 1.0, max: 7.0, step: 0.2, refine: null}  # the paper's grid: no refinement (the default's would merge in)
