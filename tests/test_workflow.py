@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from conftest import copy_workflow
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -32,13 +33,12 @@ def planned_jobs(workdir, configfile):
 
 
 @pytest.fixture(scope="module")
-def project(tmp_path_factory):
-    """A copy of the workflow with config/test.yaml run to completion."""
-    work = tmp_path_factory.mktemp("workflow")
-    for name in ("Snakefile", "workflow", "config"):
-        src = REPO / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / name)
-    snakemake(work, "--cores", "2", "--configfile", "config/test.yaml")
+def project(test_study, tmp_path_factory):
+    """A copy of the workflow with config/test.yaml run to completion, these tests' to change.
+
+    (Copied with its .snakemake records and its files' times, so it is as finished as the run.)"""
+    work = tmp_path_factory.mktemp("workflow") / "project"
+    shutil.copytree(test_study, work, symlinks=True)
     return work
 
 
@@ -330,10 +330,7 @@ def test_cost_model_reads_a_width_of_one_length_in_the_light_of_the_others():
 
 def test_two_clean_copies_give_byte_identical_results_and_figures(project, tmp_path_factory):
     # wall times live in benchmarks/timing/, never in results/: every result file is the same bytes
-    twin = tmp_path_factory.mktemp("twin")
-    for name in ("Snakefile", "workflow", "config"):
-        src = REPO / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, twin / name)
+    twin = copy_workflow(tmp_path_factory.mktemp("twin"))
     snakemake(twin, "--cores", "2", "--configfile", "config/test.yaml")
     files = sorted(p.relative_to(twin) for d in ("results", "figures") for p in (twin / d).rglob("*") if p.is_file())
     assert len(files) > 40
