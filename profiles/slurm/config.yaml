@@ -5,6 +5,13 @@
 # figures, report) are localrules in the Snakefile: they run on the submitting node.
 executor: slurm
 jobs: 200                    # cluster jobs in flight at once
+# On a cluster --cores does not limit the jobs in flight (jobs: does); Snakemake uses it to size a
+# group job. The plugin runs a group's chunks one after another (--jobs 1 inside the job), so a group
+# must ask for one core and the sum of its chunks' runtimes. Without this line a group of 20 chunks
+# asked for 20 cores, 20x the memory and one chunk's runtime: unschedulable on a small node, and at
+# paper scale killed at its time limit. (It also caps threads: of the local rules, statistics_peaks
+# then fits its bootstrap on one core of the submitting node.)
+cores: 1
 latency-wait: 60
 rerun-incomplete: true
 retries: 1
@@ -38,10 +45,14 @@ set-resources:
   discharge_snapshot:
     runtime: 15
 
-# One cluster job runs 20 discharge chunks one after the other (some 15-20 min at paper
-# scale instead of a minute), on one core. Groups mix chunks of any L, which is why paper.yaml's
-# chunks carry equal work: with 100 piles at every L a group of L = 125 chunks took 2.2 h.
+# One cluster job runs the discharges of one bank chunk at every width of the coarse grid, one after
+# the other on one core (13 in paper.yaml, some 15 min at paper scale instead of a minute each; the
+# refined widths of that chunk make a second, smaller group after the checkpoint), and reads one bank
+# file. The group is named by the chunk's wildcards, so it cannot hold more than that chunk's widths:
+# with one group name for every chunk and group-components 20, Snakemake 9 merges the groups again at
+# each update of its DAG (20 chunks, then 400, ...; the real-SLURM test saw all 24 of config/test.yaml
+# in one group), and a group of hundreds of chunks asks for days.
 groups:
-  discharge_chunk: discharges
+  discharge_chunk: discharges_L{L}_k{k}
 group-components:
-  discharges: 20
+  discharges_L{L}_k{k}: 1000 # every width of the chunk (limits.max_widths allows 400 by default)

@@ -206,8 +206,8 @@ def suggested_chunk_sizes(config: dict, cal: Calibration, cores: int, group_size
     the study's throughput time (its core-hours over the cores).
 
     The critical path is one deposition chunk followed by one cluster job of ``group_size`` discharge
-    chunks (the profile's group-components, which groups chunks of any L, so of the costliest width;
-    1 for a run without groups). At each L the chunk is the largest divisor of its piles whose
+    chunks, each of the costliest width (an upper bound for the profile's groups, which hold one bank
+    chunk's widths; 1 for a run without groups). At each L the chunk is the largest divisor of its piles whose
     deposition and group fit in that time: one global group size then suits every L, because every
     L's chunk carries about the same work. Fewer, larger jobs where piles are cheap save start-ups;
     smaller ones where they are dear keep the cores busy to the end. The throughput time depends on
@@ -324,7 +324,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--benchmarks", default="benchmarks", help="benchmarks/ of the calibration run")
     ap.add_argument("--cores", type=int, default=256, help="P: cores available at once")
     ap.add_argument(
-        "--group-size", type=int, default=20, help="discharge chunks per cluster job (profile group-components)"
+        "--group-size",
+        type=int,
+        default=20,
+        help="discharge chunks per cluster job (at most; the SLURM profile groups one bank chunk's widths)",
     )
     args = ap.parse_args(argv)
     with open(args.configfile) as fh:

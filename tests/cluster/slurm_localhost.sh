@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # A real SLURM on localhost: installs Debian's slurm-wlm and munge, starts munged,
 # slurmctld and slurmd, runs config/test.yaml with --workflow-profile profiles/slurm,
-# checks that the results are identical to a local run, and stops every daemon it
-# started by its PID.  Every wait is time-bounded: a broken cluster fails, never hangs.
-# Usage: bash tests/cluster/slurm_localhost.sh   (as root; ~5 min, most of it job polling)
+# checks that every discharge group asked for one core and that the results are identical
+# to a local run, and stops every daemon it started by its PID.  Every wait is time-bounded:
+# a broken cluster fails, never hangs.
+# Usage: bash tests/cluster/slurm_localhost.sh [LOCAL_RUN]   (as root; ~5 min, most of it job
+# polling). LOCAL_RUN: a finished local run of config/test.yaml to compare with (the tests pass
+# theirs); without it the script makes its own.
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
+LOCAL_RUN=${1:-}
 WORK=$(mktemp -d /tmp/pilesim-slurm.XXXXXX)
 PIDS=()
 say() { printf '[slurm-test] %s\n' "$*"; }
@@ -101,28 +105,59 @@ done
 [ "${state:-}" = "idle" ] || { say "node not idle: '${state:-}'"; tail -20 "$WORK/slurmctld.log" "$WORK/slurmd.log" || true; exit 1; }
 say "cluster up: $(sinfo -h -o '%P %D %c %t')"
 
-for side in local slurm; do
+sides=slurm
+[ -n "$LOCAL_RUN" ] || sides="local slurm"
+for side in $sides; do
   mkdir -p "$WORK/$side"
   cp -r "$REPO/Snakefile" "$REPO/workflow" "$REPO/config" "$REPO/profiles" "$WORK/$side/"
 done
 
-say "local run"
-(cd "$WORK/local" && timeout 1200 snakemake --cores 2 --configfile config/test.yaml -q >"$WORK/local.log" 2>&1) ||
-  { say "local run failed"; tail -30 "$WORK/local.log"; exit 1; }
+if [ -n "$LOCAL_RUN" ]; then
+  say "comparing with the local run in $LOCAL_RUN"
+  LOCAL=$(cd "$LOCAL_RUN" && pwd)
+else
+  say "local run"
+  LOCAL="$WORK/local"
+  (cd "$LOCAL" && timeout 1200 snakemake --cores 2 --configfile config/test.yaml -q >"$WORK/local.log" 2>&1) ||
+    { say "local run failed"; tail -30 "$WORK/local.log"; exit 1; }
+fi
 
+# the profile's own --cores (1: what sizes a group job) and groups (one bank chunk's widths)
 say "SLURM run"
-(cd "$WORK/slurm" && timeout 2400 snakemake --workflow-profile profiles/slurm --configfile config/test.yaml \
-  --jobs 4 --cores 2 --slurm-no-account --slurm-init-seconds-before-status-checks 2 --seconds-between-status-checks 3 \
+(cd "$WORK/slurm" && timeout 1800 snakemake --workflow-profile profiles/slurm --configfile config/test.yaml \
+  --jobs 4 --slurm-no-account \
+  --slurm-init-seconds-before-status-checks 2 --seconds-between-status-checks 3 \
   --default-resources slurm_partition=debug runtime=20 mem_mb=1000 cpus_per_task=1 \
   >"$WORK/slurm.log" 2>&1) || { say "SLURM run failed"; tail -40 "$WORK/slurm.log"; tail -20 "$WORK/slurmctld.log"; exit 1; }
 submitted=$(grep -c "Job .* has been submitted with SLURM jobid" "$WORK/slurm.log" || true)
 say "SLURM jobs submitted: $submitted"
-groups=$(grep -c "Group job discharges" "$WORK/slurm.log" || true)
+groups=$(grep -c "Group job discharges_L" "$WORK/slurm.log" || true)
 say "grouped discharge jobs: $groups"
 [ "$groups" -gt 0 ] || { say "the discharge chunks were not grouped"; exit 1; }
-[ "$submitted" -gt 0 ] || { say "nothing went through SLURM"; exit 1; }
+# each group is one bank chunk's discharges: never two chunks k, never two lengths L
+python3 - "$WORK/slurm.log" <<'PY' || exit 1
+import re
+import sys
 
-python3 - "$WORK/local" "$WORK/slurm" <<'PY'
+text = open(sys.argv[1]).read()
+blocks = re.split(r"Group job (discharges_\S+) \(jobs in lexicogr. order\):", text)[1:]
+for name, body in zip(blocks[::2], blocks[1::2]):
+    listing = body.split("has been submitted")[0]  # the group's own jobs, before its submission
+    chunks = set(re.findall(r"wildcards: L=([\d.]+), w=[\d.]+, k=(\d+)", listing))
+    assert len(chunks) == 1, (name, sorted(chunks))
+    print(f"[slurm-test] {name}: the discharges of bank chunk {chunks.pop()}")
+PY
+[ "$submitted" -gt 0 ] || { say "nothing went through SLURM"; exit 1; }
+# a group runs its chunks one after another (the plugin's --jobs 1 inside the job): one core each
+wide=0
+for id in $(sed -n 's/.*submitted with SLURM jobid \([0-9]*\) (log: .*group_discharges.*/\1/p' "$WORK/slurm.log"); do
+  cpus=$(sed -n "s/.*Allocate JobId=$id NodeList=.* #CPUs=\([0-9]*\).*/\1/p" "$WORK/slurmctld.log" | head -1)
+  say "group job $id: ${cpus:-?} CPU(s)"
+  [ "${cpus:-0}" = 1 ] || wide=1
+done
+[ "$wide" = 0 ] || { say "a discharge group did not ask for exactly one core"; exit 1; }
+
+python3 - "$LOCAL" "$WORK/slurm" <<'PY'
 import sys
 from pathlib import Path
 
