@@ -40,7 +40,7 @@ set-resources:
     runtime: 60              # paper.yaml: ~7 min predicted (paper_uniform.yaml ~10), 6x margin or more
     mem_mb: 2000
   discharge_chunk:
-    runtime: 10              # per chunk (paper.yaml: ~1 min); a group of 20 gets 20x this
+    runtime: 10              # per chunk (paper.yaml: ~1 min); a group of 13 (paper.yaml) gets 13x this
     mem_mb: 1000
   discharge_snapshot:
     runtime: 15
