@@ -13,6 +13,13 @@ def rng():
     return np.random.default_rng(12345)
 
 
+def snakemake(workdir, *args, check=True):
+    proc = subprocess.run(["snakemake", *args], cwd=workdir, capture_output=True, text=True, timeout=900)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    return proc
+
+
 def copy_workflow(dest: Path) -> Path:
     """The workflow's own files (no results) in ``dest``."""
     for name in ("Snakefile", "workflow", "config"):
@@ -28,12 +35,5 @@ def test_study(tmp_path_factory):
     Read-only: the workflow tests change a copy of it, and the real-SLURM test compares its
     cluster run with it, so that the suite pays for one local run of the study, not two."""
     work = copy_workflow(tmp_path_factory.mktemp("test_study"))
-    proc = subprocess.run(
-        ["snakemake", "--cores", "2", "--configfile", "config/test.yaml"],
-        cwd=work,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
-    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    snakemake(work, "--cores", "2", "--configfile", "config/test.yaml")
     return work

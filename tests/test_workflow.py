@@ -4,20 +4,10 @@
 import re
 import shutil
 import subprocess
-from pathlib import Path
 
 import pytest
 import yaml
-from conftest import copy_workflow
-
-REPO = Path(__file__).resolve().parents[1]
-
-
-def snakemake(workdir, *args, check=True):
-    proc = subprocess.run(["snakemake", *args], cwd=workdir, capture_output=True, text=True, timeout=900)
-    if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
-    return proc
+from conftest import REPO, copy_workflow, snakemake
 
 
 def planned_jobs(workdir, configfile):
