@@ -50,8 +50,8 @@ set-resources:
 # refined widths of that chunk make a second, smaller group after the checkpoint), and reads one bank
 # file. The group is named by the chunk's wildcards, so it cannot hold more than that chunk's widths:
 # with one group name for every chunk and group-components 20, Snakemake 9 merges the groups again at
-# each update of its DAG (20 chunks, then 400, ...; the real-SLURM test saw all 24 of config/test.yaml
-# in one group), and a group of hundreds of chunks asks for days.
+# each update of its DAG (groups of 20 groups at the second; the real-SLURM test saw all 24 chunks of
+# config/test.yaml in one group), and a group of hundreds of chunks asks for days.
 groups:
   discharge_chunk: discharges_L{L}_k{k}
 group-components:

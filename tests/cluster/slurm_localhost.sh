@@ -4,7 +4,7 @@
 # checks that every discharge group asked for one core and that the results are identical
 # to a local run, and stops every daemon it started by its PID.  Every wait is time-bounded:
 # a broken cluster fails, never hangs.
-# Usage: bash tests/cluster/slurm_localhost.sh [LOCAL_RUN]   (as root; ~5 min, most of it job
+# Usage: bash tests/cluster/slurm_localhost.sh [LOCAL_RUN]   (as root; 5-8 min, most of it job
 # polling). LOCAL_RUN: a finished local run of config/test.yaml to compare with (the tests pass
 # theirs); without it the script makes its own.
 set -euo pipefail
