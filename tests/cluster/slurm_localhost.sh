@@ -72,7 +72,7 @@ TaskPlugin=task/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core_Memory
 SchedulerType=sched/backfill
-MinJobAge=300
+MinJobAge=3600
 ReturnToService=2
 MpiDefault=none
 JobAcctGatherType=jobacct_gather/none
@@ -148,10 +148,12 @@ for name, body in zip(blocks[::2], blocks[1::2]):
     print(f"[slurm-test] {name}: the discharges of bank chunk {chunks.pop()}")
 PY
 [ "$submitted" -gt 0 ] || { say "nothing went through SLURM"; exit 1; }
-# a group runs its chunks one after another (the plugin's --jobs 1 inside the job): one core each
+# a group runs its chunks one after another (the plugin's --jobs 1 inside the job): one core each.
+# Asked of the controller, which keeps finished jobs for MinJobAge (an hour here): slurmctld's log
+# names the CPUs only of jobs its main scheduler starts, not of those the backfill scheduler starts.
 wide=0
 for id in $(sed -n 's/.*submitted with SLURM jobid \([0-9]*\) (log: .*group_discharges.*/\1/p' "$WORK/slurm.log"); do
-  cpus=$(sed -n "s/.*Allocate JobId=$id NodeList=.* #CPUs=\([0-9]*\).*/\1/p" "$WORK/slurmctld.log" | head -1)
+  cpus=$(timeout 10 scontrol show job "$id" -o 2>/dev/null | sed -n 's/.* NumCPUs=\([0-9]*\) .*/\1/p' || true)
   say "group job $id: ${cpus:-?} CPU(s)"
   [ "${cpus:-0}" = 1 ] || wide=1
 done
