@@ -142,8 +142,9 @@ import sys
 text = open(sys.argv[1]).read()
 blocks = re.split(r"Group job (discharges_\S+) \(jobs in lexicogr. order\):", text)[1:]
 for name, body in zip(blocks[::2], blocks[1::2]):
-    listing = body.split("has been submitted")[0]  # the group's own jobs, before its submission
-    chunks = set(re.findall(r"wildcards: L=([\d.]+), w=[\d.]+, k=(\d+)", listing))
+    # up to the next group's header: the submission lines of other jobs may come inside a listing,
+    # and only grouped jobs (discharge_chunk) have the wildcards k and w
+    chunks = set(re.findall(r"wildcards: L=([\d.]+), w=[\d.]+, k=(\d+)", body))
     assert len(chunks) == 1, (name, sorted(chunks))
     print(f"[slurm-test] {name}: the discharges of bank chunk {chunks.pop()}")
 PY
