@@ -1,5 +1,5 @@
-"""The cost model's chunking advice (``pilesim.cost.suggested_chunk_sizes``) on a synthetic calibration:
-costs that grow as L^2 per pile, a fixed start-up per job."""
+"""The cost model's chunking advice (``pilesim.cost.suggested_chunk_sizes``) and its cluster groups, on a
+synthetic calibration: costs that grow as L^2 per pile, a fixed start-up per job."""
 
 from types import SimpleNamespace
 
@@ -69,3 +69,72 @@ def test_predict_reports_the_suggested_chunking_with_its_own_cost():
     again = predict({**PAPER_LIKE, "chunk_size": advice["chunk_size"]}, cal, 256, suggest=False)
     assert advice["core_hours"] == pytest.approx(again["core_hours"])
     assert advice["jobs"] == again["jobs"] and advice["wall_hours_on_cores"] < out["wall_hours_on_cores"]
+
+
+REFINED = {
+    "lengths": [25, 125],
+    "widths": {"min": 1.0, "max": 7.0, "step": 0.5, "refine": {"step": 0.25, "half_width": 0.5}},
+    "piles": {25: 400, 125: 100},
+    "chunk_size": {25: 100, 125: 10},
+}
+
+
+def _refined_calibration() -> SimpleNamespace:
+    return SimpleNamespace(**{**vars(_calibration(overhead=2.0)), "peak_widths": {25.0: 3.0, 125.0: 5.0}})
+
+
+def test_the_profiles_groups_run_one_bank_chunk_in_each_phase_with_the_checkpoint_between():
+    """profiles/slurm groups a bank chunk's discharges at every coarse width into one cluster job, run
+    one after another, and its refined widths into another after the checkpoint, which waits for every
+    coarse discharge: the model's critical path and wall, by hand on the synthetic calibration."""
+    cal = _refined_calibration()
+    out = predict(REFINED, cal, 8, suggest=False)
+    coarse = [1.0 + 0.5 * k for k in range(13)]
+    refined = {25.0: [2.75, 3.25], 125.0: [4.75, 5.25]}  # the 0.25 grid beside each coarse peak
+    deposit_chunk, coarse_group, refined_group = {}, {}, {}
+    coarse_s = refined_s = 0.0
+    for length in (25.0, 125.0):
+        size = REFINED["chunk_size"][int(length)]
+        piles = REFINED["piles"][int(length)]
+
+        def chunk(w, size=size, length=length):
+            return size * cal.discharge_per_pile(length, w) + cal.overhead
+
+        deposit_chunk[length] = size * cal.deposit_per_pile(length) + cal.overhead
+        coarse_group[length] = sum(chunk(w) for w in coarse)
+        refined_group[length] = sum(chunk(w) for w in refined[length])
+        chunks = piles // size
+        coarse_s += chunks * (deposit_chunk[length] + coarse_group[length])
+        refined_s += chunks * refined_group[length]
+    per = {p["L"]: p for p in out["per_length"]}
+    for length in (25.0, 125.0):
+        assert per[length]["widths"] == 15 and per[length]["refined_widths"] == 2
+        assert per[length]["coarse_group_min"] * 60 == pytest.approx(coarse_group[length])
+        assert per[length]["refined_group_min"] * 60 == pytest.approx(refined_group[length])
+    coarse_path = max(deposit_chunk.values()) + max(coarse_group.values())
+    refined_path = max(refined_group.values())
+    assert out["group_size"] == "one bank chunk"
+    assert out["phases"]["coarse"]["core_hours"] * 3600 == pytest.approx(coarse_s)
+    assert out["phases"]["refined"]["core_hours"] * 3600 == pytest.approx(refined_s)
+    assert out["critical_path_hours"] * 3600 == pytest.approx(coarse_path + refined_path)
+    # each phase lasts its throughput time or its critical path: here the cores are the limit
+    assert coarse_s / 8 > coarse_path and refined_s / 8 > refined_path
+    assert out["wall_hours_on_cores"] * 3600 == pytest.approx(coarse_s / 8 + refined_s / 8)
+    # on many cores the paths are: the refined phase cannot start before the coarse one ends
+    wide = predict(REFINED, cal, 10_000, suggest=False)
+    assert wide["wall_hours_on_cores"] * 3600 == pytest.approx(coarse_path + refined_path)
+
+
+def test_a_group_size_bounds_the_groups_by_their_costliest_chunk():
+    cal = _refined_calibration()
+    profile = predict(REFINED, cal, 10_000, suggest=False)
+    for n in (1, 13, 20):
+        bounded = predict(REFINED, cal, 10_000, n, suggest=False)
+        assert bounded["group_size"] == n and bounded["core_hours"] == pytest.approx(profile["core_hours"])
+        for p, q in zip(bounded["per_length"], profile["per_length"]):
+            assert p["coarse_group_min"] == pytest.approx(n * p["discharge_chunk_min_max"])  # at w = 7
+            # 13 of the costliest chunks are no shorter than the 13 coarse chunks of a bank chunk
+            if n >= 13:
+                assert p["coarse_group_min"] >= q["coarse_group_min"]
+    # one chunk per job (a local run): the shortest path
+    assert predict(REFINED, cal, 10_000, 1, suggest=False)["critical_path_hours"] < profile["critical_path_hours"]

@@ -155,22 +155,41 @@ class Calibration:
         return pq.ParquetFile(path).metadata.num_rows if path.exists() else 0
 
 
-def widths_at(config: dict, cal: Calibration, length: float) -> list[float]:
-    """The widths a configuration discharges at L: its coarse grid and, with widths.refine, the widths
-    its refinement would add around the calibration run's sigma_h peak at the nearest calibrated L
-    (the coarse point nearest to that peak standing for the coarse maximum)."""
+def width_phases(config: dict, cal: Calibration, length: float) -> tuple[list[float], list[float]]:
+    """The widths a configuration discharges at L, in the workflow's two phases: its coarse grid, and
+    (with widths.refine) the widths its refinement would add after the checkpoint around the
+    calibration run's sigma_h peak at the nearest calibrated L (the coarse point nearest to that peak
+    standing for the coarse maximum); none without a refinement."""
     from .analysis.refinement import refined_widths
 
     grid = width_grid(config["widths"])
     refine = config["widths"].get("refine")
     if not refine or not cal.peak_widths:
-        return grid
+        return grid, []
     nearest = min(cal.peak_widths, key=lambda x: abs(x - length))
     top = min(grid, key=lambda w: abs(w - cal.peak_widths[nearest]))
     marker = [1.0 if w == top else 0.0 for w in grid]
     lo, hi = float(config["widths"]["min"]), float(config["widths"]["max"])
     _, added = refined_widths(grid, marker, lo, hi, float(refine["step"]), float(refine["half_width"]))
-    return sorted(grid + added)
+    return grid, sorted(added)
+
+
+def widths_at(config: dict, cal: Calibration, length: float) -> list[float]:
+    """Every width a configuration discharges at L (both phases of :func:`width_phases`)."""
+    coarse, refined = width_phases(config, cal, length)
+    return sorted(coarse + refined)
+
+
+def group_seconds(chunk_seconds: list[float], group_size: int | None) -> float:
+    """Wall time of one cluster job of discharge chunks, from the chunks of one bank chunk (one per
+    width of a phase).  ``group_size`` None: the SLURM profile's groups, one bank chunk's chunks run one
+    after another; an integer N: at most N chunks, each of the costliest (an upper bound; 1 without
+    groups)."""
+    if not chunk_seconds:
+        return 0.0
+    if group_size is None:
+        return float(sum(chunk_seconds))
+    return group_size * max(chunk_seconds)
 
 
 def _key(length: float) -> int | float:
@@ -187,36 +206,43 @@ def _divisors(n: int) -> list[int]:
     return [k for k in range(1, n + 1) if n % k == 0]
 
 
-def _sizes_within(config: dict, cal: Calibration, group_size: int, seconds: float) -> dict[float, int]:
-    """At each L, the largest divisor of its piles whose deposition chunk and one group of its
-    costliest discharge chunks fit in ``seconds`` (at least one pile)."""
+def _sizes_within(config: dict, cal: Calibration, group_size: int | None, seconds: float) -> dict[float, int]:
+    """At each L, the largest divisor of its piles whose deposition chunk and one coarse group of its
+    discharge chunks (:func:`group_seconds`) fit in ``seconds`` (at least one pile)."""
     sizes = {}
     for length in config["lengths"]:
         length = float(length)
-        widths = widths_at(config, cal, length)
-        per_pile = cal.deposit_per_pile(length) + group_size * max(cal.discharge_per_pile(length, w) for w in widths)
-        fixed = (1 + group_size) * cal.overhead
-        fits = [k for k in _divisors(piles_for(config, length)) if k * per_pile + fixed <= seconds]
+        coarse, _ = width_phases(config, cal, length)
+        fits = [
+            k
+            for k in _divisors(piles_for(config, length))
+            if k * cal.deposit_per_pile(length)
+            + cal.overhead
+            + group_seconds([k * cal.discharge_per_pile(length, w) + cal.overhead for w in coarse], group_size)
+            <= seconds
+        ]
         sizes[length] = max(fits) if fits else 1
     return sizes
 
 
-def suggested_chunk_sizes(config: dict, cal: Calibration, cores: int, group_size: int = 20) -> dict[float, int]:
+def suggested_chunk_sizes(
+    config: dict, cal: Calibration, cores: int, group_size: int | None = None
+) -> dict[float, int]:
     """Piles per job at each L for ``cores`` cores: the fewest jobs whose critical path stays within
     the study's throughput time (its core-hours over the cores).
 
-    The critical path is one deposition chunk followed by one cluster job of ``group_size`` discharge
-    chunks, each of the costliest width (an upper bound for the profile's groups, which hold one bank
-    chunk's widths; 1 for a run without groups). At each L the chunk is the largest divisor of its piles whose
-    deposition and group fit in that time: one global group size then suits every L, because every
-    L's chunk carries about the same work. Fewer, larger jobs where piles are cheap save start-ups;
-    smaller ones where they are dear keep the cores busy to the end. The throughput time depends on
-    the jobs' start-ups, so the sizes are iterated to a fixed point (the best wall time seen if the
-    sizes alternate)."""
+    The critical path of the coarse phase is one deposition chunk followed by one cluster job of
+    discharge chunks (:func:`group_seconds`: by default the SLURM profile's group, one bank chunk at
+    every coarse width). At each L the chunk is the largest divisor of its piles whose deposition and
+    group fit in the coarse phase's throughput time: every L's chunk then carries about the same work.
+    Fewer, larger jobs where piles are cheap save start-ups; smaller ones where they are dear keep the
+    cores busy to the end. The throughput time depends on the jobs' start-ups, so the sizes are
+    iterated to a fixed point (the best wall time seen if the sizes alternate)."""
     out = predict(config, cal, cores, group_size, suggest=False)
     best, tried = None, []
     for _ in range(6):
-        sizes = _sizes_within(config, cal, group_size, out["core_hours"] * 3600.0 / cores)
+        budget = out["phases"]["coarse"]["core_hours"] * 3600.0 / cores
+        sizes = _sizes_within(config, cal, group_size, budget)
         if sizes in tried:  # a fixed point, or sizes that alternate
             break
         tried.append(sizes)
@@ -226,44 +252,70 @@ def suggested_chunk_sizes(config: dict, cal: Calibration, cores: int, group_size
     return best[1]
 
 
-def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20, suggest: bool = True) -> dict:
+def predict(config: dict, cal: Calibration, cores: int, group_size: int | None = None, suggest: bool = True) -> dict:
+    """Core-hours, wall time on ``cores`` cores and data volume of ``config``.
+
+    The study runs in two phases, because the refinement's checkpoint waits for every coarse discharge:
+    the depositions and the coarse discharges, then the refined discharges. Each phase lasts its
+    throughput time (core-hours over the cores) or its critical path, whichever is longer: a deposition
+    chunk and its coarse group of discharge chunks, then one refined group (:func:`group_seconds`)."""
     per_length = []
-    core_s = 0.0
+    phase_s = {"coarse": 0.0, "refined": 0.0}
     longest_deposit = 0.0
-    longest_group = 0.0
+    longest_group = {"coarse": 0.0, "refined": 0.0}
     bank_bytes = 0.0
     rows = 0
     jobs = 1
     for length in config["lengths"]:
         length = float(length)
         n_piles = piles_for(config, length)
-        widths = widths_at(config, cal, length)
+        coarse, refined = width_phases(config, cal, length)
+        widths = coarse + refined
         size = chunk_size_for(config, length)
         chunks = len(pile_chunks(n_piles, size))
+        dep_chunk = size * cal.deposit_per_pile(length) + cal.overhead
         dep = n_piles * cal.deposit_per_pile(length) + chunks * cal.overhead
-        dis_chunk = [size * cal.discharge_per_pile(length, w) + cal.overhead for w in widths]
-        dis = chunks * sum(dis_chunk)
-        core_s += dep + dis
-        longest_deposit = max(longest_deposit, size * cal.deposit_per_pile(length) + cal.overhead)
-        longest_group = max(longest_group, group_size * max(dis_chunk))
+        dis_chunk = {
+            phase: [size * cal.discharge_per_pile(length, w) + cal.overhead for w in ws]
+            for phase, ws in (("coarse", coarse), ("refined", refined))
+        }
+        dis = {phase: chunks * sum(c) for phase, c in dis_chunk.items()}
+        phase_s["coarse"] += dep + dis["coarse"]
+        phase_s["refined"] += dis["refined"]
+        longest_deposit = max(longest_deposit, dep_chunk)
+        for phase, c in dis_chunk.items():
+            longest_group[phase] = max(longest_group[phase], group_seconds(c, group_size))
         grains = cal.grains(length)
         bank_bytes += n_piles * grains * cal.bank_bytes_per_grain
         rows += n_piles * len(widths)
         jobs += chunks * (1 + len(widths))
+        all_chunks = dis_chunk["coarse"] + dis_chunk["refined"]
         per_length.append(
             {
                 "L": length,
                 "piles": n_piles,
                 "widths": len(widths),
+                "refined_widths": len(refined),
                 "chunks": chunks,
                 "grains_per_pile": grains,
                 "deposit_core_h": dep / 3600,
-                "discharge_core_h": dis / 3600,
-                "deposit_chunk_min": (size * cal.deposit_per_pile(length) + cal.overhead) / 60,
-                "discharge_chunk_min_max": max(dis_chunk) / 60,
+                "discharge_core_h": (dis["coarse"] + dis["refined"]) / 3600,
+                "deposit_chunk_min": dep_chunk / 60,
+                "discharge_chunk_min_max": max(all_chunks) / 60,
+                "coarse_group_min": group_seconds(dis_chunk["coarse"], group_size) / 60,
+                "refined_group_min": group_seconds(dis_chunk["refined"], group_size) / 60,
             }
         )
-    critical_path = longest_deposit + longest_group
+    critical = {"coarse": longest_deposit + longest_group["coarse"], "refined": longest_group["refined"]}
+    phases = {
+        phase: {
+            "core_hours": phase_s[phase] / 3600,
+            "critical_path_hours": critical[phase] / 3600,
+            "wall_hours_on_cores": max(phase_s[phase] / cores, critical[phase]) / 3600,
+        }
+        for phase in phase_s
+    }
+    core_s = phase_s["coarse"] + phase_s["refined"]
     # cluster resources for the profile: the longest job of each kind with a 3x margin,
     # twice the largest peak memory measured (minutes, MB)
     longest_dis_chunk = max(p["discharge_chunk_min_max"] for p in per_length)
@@ -294,9 +346,12 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int = 20, su
         }
     return {
         "core_hours": core_s / 3600,
-        "wall_hours_on_cores": max(core_s / cores, critical_path) / 3600,
+        "wall_hours_on_cores": sum(p["wall_hours_on_cores"] for p in phases.values()),
         "cores": cores,
-        "critical_path_hours": critical_path / 3600,
+        "critical_path_hours": sum(critical.values()) / 3600,
+        # the discharge chunks of one cluster job: the profile's (one bank chunk per phase) or at most N
+        "group_size": "one bank chunk" if group_size is None else group_size,
+        "phases": phases,
         "jobs": jobs,
         "discharges": rows,
         "bank_GB": bank_bytes / 1e9,
@@ -326,8 +381,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--group-size",
         type=int,
-        default=20,
-        help="discharge chunks per cluster job (at most; the SLURM profile groups one bank chunk's widths)",
+        default=None,
+        help="at most N discharge chunks per cluster job, each of the costliest (1: no groups, a local run); "
+        "by default the SLURM profile's groups: one bank chunk at every coarse width, then at its refined widths",
     )
     args = ap.parse_args(argv)
     with open(args.configfile) as fh:
