@@ -12,9 +12,11 @@ lengths: [25, 50, 75, 100, 125]
 widths: {min: 1.0, max: 7.0, step: 0.5, refine: {step: 0.25, half_width: 0.5}}
 piles: {25: 10000, 50: 10000, 75: 5000, 100: 5000, 125: 1000}
 # Piles per job, per L, from `python -m pilesim.cost --configfile config/paper.yaml --cores 256`
-# (suggested_chunking): each job carries about the same work, so one cluster job of 20 discharge
-# chunks (profiles/slurm) is as long at L = 125 as at L = 25. Chunking enters no result.
-chunk_size: {25: 1000, 50: 125, 75: 50, 100: 25, 125: 10}
+# (suggested_chunking): each job carries about the same work, so the cluster job that discharges one
+# bank chunk at the 13 coarse widths (profiles/slurm) is about as long at L = 125 as at L = 25 (some
+# 5-9 min). With 1000 / 125 / 50 / 25 / 10 (up to the twentieth landing) the wall on 256 cores was the
+# same for 50 % more jobs (7 841 against 5 169). Chunking enters no result.
+chunk_size: {25: 1250, 50: 250, 75: 50, 100: 40, 125: 20}
 seed: 2010
 figures:
   fig1: {length: 75}

@@ -6,11 +6,11 @@ lengths: [25, 50, 75, 100, 125]
 widths: {min: 1.0, max: 7.0, step: 0.2, refine: null}  # the paper's grid: no refinement (the default's would merge in)
 piles: {25: 10000, 50: 10000, 75: 5000, 100: 5000, 125: 1000}
 # Piles per job, per L, from `python -m pilesim.cost --configfile config/paper_uniform.yaml --cores 256`
-# (suggested_chunking): each job carries about the same work, so one cluster job of 20 discharge
-# chunks (profiles/slurm) is as long at L = 125 as at L = 25. With 100 piles at every L the longest
-# such group (L = 125) took 2.2 h and set a 2.9 h wall on 256 cores; these take 0.55 h for 1 % more
-# core-hours (more start-ups). Chunking enters no result.
-chunk_size: {25: 1250, 50: 250, 75: 50, 100: 25, 125: 10}
+# (suggested_chunking): each job carries about the same work, so the cluster job that discharges one
+# bank chunk at the 31 widths (profiles/slurm) is about as long at L = 125 as at L = 25. With 100 piles
+# at every L a group of 20 chunks at L = 125 took 2.2 h and set a 2.9 h wall on 256 cores; these take
+# about 0.55 h (groups of 13-22 min). Chunking enters no result.
+chunk_size: {25: 1250, 50: 250, 75: 50, 100: 40, 125: 20}
 seed: 2010
 figures:
   fig1: {length: 75}

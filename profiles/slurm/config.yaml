@@ -31,13 +31,13 @@ default-resources:
 # default run (suggested_set_resources: the longest job of each kind with a 3x margin). Per pile,
 # a deposition takes ~0.4 s at L = 25, ~2.5 s at 50, ~7 s at 75, ~14 s at 100 and ~24 s at 125; a
 # discharge 0.03-3 s by L and w; peak RSS ~270 MB. paper.yaml sizes its chunks per L so that every
-# job carries about the same work (its longest deposition chunk ~7 min, discharge chunk ~1 min).
+# job carries about the same work (its longest deposition chunk ~10 min, discharge chunk ~1 min).
 set-resources:
   deposit_compile_kernels:
     runtime: 15
     mem_mb: 1000
   deposit_chunk:
-    runtime: 60              # paper.yaml: ~7 min predicted (paper_uniform.yaml ~10), 6x margin or more
+    runtime: 60              # paper.yaml and paper_uniform.yaml: ~10 min predicted, 6x margin
     mem_mb: 2000
   discharge_chunk:
     runtime: 10              # per chunk (paper.yaml: ~1 min); a group of 13 (paper.yaml) gets 13x this
@@ -46,7 +46,7 @@ set-resources:
     runtime: 15
 
 # One cluster job runs the discharges of one bank chunk at every width of the coarse grid, one after
-# the other on one core (13 in paper.yaml, some 15 min at paper scale instead of a minute each; the
+# the other on one core (13 in paper.yaml, 5-9 min at paper scale instead of a minute each; the
 # refined widths of that chunk make a second, smaller group after the checkpoint), and reads one bank
 # file. The group is named by the chunk's wildcards, so it cannot hold more than that chunk's widths:
 # with one group name for every chunk and group-components 20, Snakemake 9 merges the groups again at
