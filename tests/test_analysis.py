@@ -36,6 +36,21 @@ def test_peak_fit_recovers_the_centre(model):
     assert full.centre == pytest.approx(4.6, abs=0.05) and 0.2 < full.chi2_per_dof < 2.5
 
 
+@pytest.mark.parametrize("model", ["gaussian", "lorentzian"])
+def test_each_peak_models_jacobian_is_its_derivative(model):
+    """The fit takes each model's derivatives in closed form: central differences agree to their own error."""
+    w = np.linspace(0.0, 8.0, 41)
+    p = np.array([0.3, 3.2, 0.7, 0.05])
+    h = 1e-6
+    numeric = np.stack(
+        [(fits.PEAKS[model](w, *(p + h * e)) - fits.PEAKS[model](w, *(p - h * e))) / (2 * h) for e in np.eye(4)],
+        axis=1,
+    )
+    exact = fits.PEAK_JACOBIANS[model](w, *p)
+    assert exact.shape == (w.size, 4)
+    assert np.max(np.abs(exact - numeric)) < 1e-8 * max(1.0, np.max(np.abs(numeric)))
+
+
 def test_the_bootstrap_fits_on_several_processes_give_the_same_centres_bit_for_bit():
     # two curves of different lengths, one with replicates whose fit fails (flat: no peak)
     rng = np.random.default_rng(3)

@@ -17,7 +17,26 @@ def lorentzian(w, amplitude, centre, width, base):
     return base + amplitude / (1.0 + ((w - centre) / width) ** 2)
 
 
+def gaussian_jacobian(w, amplitude, centre, width, base):
+    """d gaussian / d(amplitude, centre, width, base), one row per w."""
+    z = (w - centre) / width
+    e = np.exp(-0.5 * z**2)
+    a = amplitude * e * z / width
+    return np.stack([e, a, a * z, np.ones_like(e)], axis=1)
+
+
+def lorentzian_jacobian(w, amplitude, centre, width, base):
+    """d lorentzian / d(amplitude, centre, width, base), one row per w."""
+    z = (w - centre) / width
+    q = 1.0 / (1.0 + z**2)
+    a = 2.0 * amplitude * q * q * z / width
+    return np.stack([q, a, a * z, np.ones_like(q)], axis=1)
+
+
 PEAKS = {"gaussian": gaussian, "lorentzian": lorentzian}
+#: each model's derivatives, for the fit: finite differences cost four more evaluations per step,
+#: and the slow fits of a small bank (a flat valley, thousands of steps) most of their time
+PEAK_JACOBIANS = {"gaussian": gaussian_jacobian, "lorentzian": lorentzian_jacobian}
 PEAK_MODEL = "gaussian"
 PEAK_WINDOW = 1.5  # fit sigma_h(w) within this distance (in d) of its largest point
 #: How much wider than its pile bootstrap the error of a w_c(L) is, per L, measured: independent banks of
@@ -121,6 +140,7 @@ def fit_peak(w, sigma, sigma_err=None, model: str = PEAK_MODEL, window: float | 
                 sigma=err,
                 absolute_sigma=err is not None,
                 bounds=(lower, upper),
+                jac=PEAK_JACOBIANS[model],
                 maxfev=20000,
             )
     except (RuntimeError, ValueError):
