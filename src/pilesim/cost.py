@@ -174,10 +174,14 @@ def width_phases(config: dict, cal: Calibration, length: float) -> tuple[list[fl
     return grid, sorted(added)
 
 
-def widths_at(config: dict, cal: Calibration, length: float) -> list[float]:
-    """Every width a configuration discharges at L (both phases of :func:`width_phases`)."""
-    coarse, refined = width_phases(config, cal, length)
-    return sorted(coarse + refined)
+def deposit_chunk_seconds(cal: Calibration, length: float, size: int) -> float:
+    """Wall time of one deposition job of ``size`` piles at L, its start-up included."""
+    return size * cal.deposit_per_pile(length) + cal.overhead
+
+
+def discharge_chunk_seconds(cal: Calibration, length: float, size: int, widths: list[float]) -> list[float]:
+    """Wall time of one discharge job of ``size`` piles at L per width, its start-up included."""
+    return [size * cal.discharge_per_pile(length, w) + cal.overhead for w in widths]
 
 
 def group_seconds(chunk_seconds: list[float], group_size: int | None) -> float:
@@ -216,9 +220,8 @@ def _sizes_within(config: dict, cal: Calibration, group_size: int | None, second
         fits = [
             k
             for k in _divisors(piles_for(config, length))
-            if k * cal.deposit_per_pile(length)
-            + cal.overhead
-            + group_seconds([k * cal.discharge_per_pile(length, w) + cal.overhead for w in coarse], group_size)
+            if deposit_chunk_seconds(cal, length, k)
+            + group_seconds(discharge_chunk_seconds(cal, length, k, coarse), group_size)
             <= seconds
         ]
         sizes[length] = max(fits) if fits else 1
@@ -273,23 +276,21 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int | None =
         widths = coarse + refined
         size = chunk_size_for(config, length)
         chunks = len(pile_chunks(n_piles, size))
-        dep_chunk = size * cal.deposit_per_pile(length) + cal.overhead
+        dep_chunk = deposit_chunk_seconds(cal, length, size)
         dep = n_piles * cal.deposit_per_pile(length) + chunks * cal.overhead
-        dis_chunk = {
-            phase: [size * cal.discharge_per_pile(length, w) + cal.overhead for w in ws]
-            for phase, ws in (("coarse", coarse), ("refined", refined))
-        }
+        dis_chunk = {"coarse": discharge_chunk_seconds(cal, length, size, coarse)}
+        dis_chunk["refined"] = discharge_chunk_seconds(cal, length, size, refined)
         dis = {phase: chunks * sum(c) for phase, c in dis_chunk.items()}
+        group = {phase: group_seconds(c, group_size) for phase, c in dis_chunk.items()}
         phase_s["coarse"] += dep + dis["coarse"]
         phase_s["refined"] += dis["refined"]
         longest_deposit = max(longest_deposit, dep_chunk)
-        for phase, c in dis_chunk.items():
-            longest_group[phase] = max(longest_group[phase], group_seconds(c, group_size))
+        for phase in group:
+            longest_group[phase] = max(longest_group[phase], group[phase])
         grains = cal.grains(length)
         bank_bytes += n_piles * grains * cal.bank_bytes_per_grain
         rows += n_piles * len(widths)
         jobs += chunks * (1 + len(widths))
-        all_chunks = dis_chunk["coarse"] + dis_chunk["refined"]
         per_length.append(
             {
                 "L": length,
@@ -301,9 +302,9 @@ def predict(config: dict, cal: Calibration, cores: int, group_size: int | None =
                 "deposit_core_h": dep / 3600,
                 "discharge_core_h": (dis["coarse"] + dis["refined"]) / 3600,
                 "deposit_chunk_min": dep_chunk / 60,
-                "discharge_chunk_min_max": max(all_chunks) / 60,
-                "coarse_group_min": group_seconds(dis_chunk["coarse"], group_size) / 60,
-                "refined_group_min": group_seconds(dis_chunk["refined"], group_size) / 60,
+                "discharge_chunk_min_max": max(dis_chunk["coarse"] + dis_chunk["refined"]) / 60,
+                "coarse_group_min": group["coarse"] / 60,
+                "refined_group_min": group["refined"] / 60,
             }
         )
     critical = {"coarse": longest_deposit + longest_group["coarse"], "refined": longest_group["refined"]}
