@@ -19,10 +19,20 @@ FLOOR_WINDOW = 12
 
 
 @njit(inline="always")
+def site_offset(x, y2, x_left, spacing, k):
+    """(x - x_k, squared distance) from (x, y) to lattice site k, given y2 = y*y.
+
+    The one expression for it: the walk below and the force loop must round it
+    alike (with fused multiply-adds, ``dx*dx + y*y`` could be fused either way).
+    """
+    dx = x - (x_left + k * spacing)
+    return dx, dx * dx + y2
+
+
+@njit(inline="always")
 def _within_reach(x, y2, reach2, x_left, spacing, k):
     """Lattice site k is within ``reach`` of (x, y): the one test that decides a floor contact."""
-    dx = x - (x_left + k * spacing)
-    return dx * dx + y2 < reach2
+    return site_offset(x, y2, x_left, spacing, k)[1] < reach2
 
 
 @njit(inline="always")

@@ -6,7 +6,7 @@ import math
 from numba import njit
 
 from .contacts import normal_force, tangential_spring
-from .floor import FLOOR_WINDOW, touched_range
+from .floor import FLOOR_WINDOW, site_offset, touched_range
 from .state import FloatInfo, IntInfo, Status
 
 
@@ -112,11 +112,11 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                 # one (a grain in the hole has removed sites within its reach)
                 first = -1
                 gamma_floor = 0.0
+                y2 = yi * yi
                 for k in range(kmin, kmax + 1):
                     if floor_present[k] == 0:
                         continue
-                    dx = xi - (x_left + k * spacing)
-                    r2 = dx * dx + yi * yi
+                    dx, r2 = site_offset(xi, y2, x_left, spacing, k)
                     if first < 0:
                         first = k
                         window_start[i] = k
