@@ -9,6 +9,7 @@ them to ``results/verification/*.csv`` and draws the figures.
 * :mod:`.stability`      -- stiff contacts, the measured stability bound vs the derived one
 * :mod:`.extreme_cases`  -- each extreme case with its expectation, observed, pass
 * :mod:`.leaves_out`     -- every piece of work a scene skips, its saving, and that it changes nothing
+* :mod:`.study_comparison` -- two finished studies, observable by observable: moved, or new samples only
 """
 
 from .extreme_cases import extreme_cases

@@ -1,0 +1,179 @@
+"""Two finished studies, observable by observable: did a change move a result, or only draw new samples?
+
+A change that keeps every state bit for bit needs no such test: its results are the same files. A
+change that rounds differently (a compiler flag, a new order of a sum) or lists other pairs (a
+skin) makes every pile and discharge a new sample, since the dynamics is chaotic, so the figures
+differ from point to point however harmless the change. This module tells the two cases apart with
+the figures' own numbers, read from two ``results/`` directories of the same configuration:
+
+* N(L), the grains of each bank (mean and its standard error over piles);
+* <h>/L and sigma_h/L at each (L, w) (``statistics/heights.parquet``: the pile bootstrap's errors);
+* F(s) at each (L, w), by a two-sample Kolmogorov-Smirnov test of the avalanche sizes;
+* w_c(L) with the error of ``statistics/peaks.parquet`` (widened as the study widens it), and
+  w_c(infinity) from ``statistics/critical_width.json``.
+
+Each deviation is z = difference / combined error (treating the two studies as independent, which
+is conservative where they share piles' seeds), and the verdict counts them as the time-step study
+does (:func:`pilesim.verification.dt_observables.difference_counts`): how many differ at 95 % each,
+how many would by chance, and how many at family-wise 95 % (Holm).
+
+``python -m pilesim.verification.study_comparison RESULTS_A RESULTS_B`` prints the verdict as JSON;
+``--table FILE.csv`` writes every row.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.stats import ks_2samp, norm
+
+from .dt_observables import Z95, difference_counts
+
+
+def _row(observable: str, length: float, w: float, a: float, ea: float, b: float, eb: float) -> dict:
+    err = math.hypot(ea, eb) if np.isfinite(ea) and np.isfinite(eb) else np.nan
+    if a == b or (not np.isfinite(a) and not np.isfinite(b)):
+        z = 0.0  # the same value (e.g. every pile drained: h = 0), or neither has one
+    elif np.isfinite(err) and err > 0:
+        z = (a - b) / err
+    else:
+        z = np.nan  # a value on one side only, or no error to judge a difference by: a difference
+    return {
+        "observable": observable,
+        "L": length,
+        "w": w,
+        "a": a,
+        "error_a": ea,
+        "b": b,
+        "error_b": eb,
+        "z": z,
+        "ks_p": np.nan,
+        "indistinguishable": bool(np.isfinite(z) and abs(z) < Z95),
+        "identical": bool(a == b or (not np.isfinite(a) and not np.isfinite(b))),
+    }
+
+
+def _by_length(results: Path, name: str) -> dict[float, pd.DataFrame]:
+    out = {}
+    for path in sorted(results.glob(f"L*/{name}")):
+        table = pd.read_parquet(path)
+        if len(table):
+            out[float(table["L"].iloc[0])] = table
+    return out
+
+
+def _grains(banks_a: dict, banks_b: dict) -> list[dict]:
+    rows = []
+    for length in sorted(set(banks_a) & set(banks_b)):
+        na, nb = banks_a[length]["N"].to_numpy(float), banks_b[length]["N"].to_numpy(float)
+        se = [n.std(ddof=1) / math.sqrt(n.size) if n.size > 1 else np.nan for n in (na, nb)]
+        rows.append(_row("N", length, np.nan, na.mean(), se[0], nb.mean(), se[1]))
+    return rows
+
+
+def _heights(a: pd.DataFrame, b: pd.DataFrame, confidence: float) -> list[dict]:
+    """<h>/L (error from its bootstrap interval, half-width over z of the confidence) and sigma_h/L."""
+    half = norm.ppf(0.5 + 0.5 * confidence)
+    rows = []
+    both = a.merge(b, on=["L", "w"], suffixes=("_a", "_b"))
+    for r in both.itertuples():
+        ea = (r.mean_hi_a - r.mean_lo_a) / (2 * half)
+        eb = (r.mean_hi_b - r.mean_lo_b) / (2 * half)
+        rows.append(_row("mean_h_over_L", r.L, r.w, r.mean_h_over_L_a, ea, r.mean_h_over_L_b, eb))
+        rows.append(
+            _row("sigma_h_over_L", r.L, r.w, r.sigma_h_over_L_a, r.sigma_se_a, r.sigma_h_over_L_b, r.sigma_se_b)
+        )
+    return rows
+
+
+def _avalanches(discharges_a: dict, discharges_b: dict) -> list[dict]:
+    rows = []
+    for length in sorted(set(discharges_a) & set(discharges_b)):
+        sizes_a = {float(w): g["avalanche_size"].to_numpy() for w, g in discharges_a[length].groupby("w")}
+        sizes_b = {float(w): g["avalanche_size"].to_numpy() for w, g in discharges_b[length].groupby("w")}
+        for w in sorted(set(sizes_a) & set(sizes_b)):
+            sa, sb = sizes_a[w], sizes_b[w]
+            same = bool(np.array_equal(np.sort(sa), np.sort(sb)))
+            p = 1.0 if same else float(ks_2samp(sa, sb).pvalue)
+            row = _row("F(s)", length, w, float(sa.mean()), np.nan, float(sb.mean()), np.nan)
+            rows.append({**row, "z": np.nan, "ks_p": p, "indistinguishable": p > 0.05, "identical": same})
+    return rows
+
+
+def _critical_widths(a: pd.DataFrame, b: pd.DataFrame, inf_a: dict, inf_b: dict) -> list[dict]:
+    rows = []
+    both = a.merge(b, on="L", suffixes=("_a", "_b"))
+    for r in both.itertuples():
+        wa = r.w_c_a if r.ok_a else np.nan
+        wb = r.w_c_b if r.ok_b else np.nan
+        rows.append(_row("w_c", r.L, np.nan, wa, r.w_c_se_a, wb, r.w_c_se_b))
+    if inf_a.get("ok") and inf_b.get("ok"):
+        rows.append(
+            _row(
+                "w_c_inf", np.inf, np.nan, inf_a["w_c_inf"], inf_a["w_c_inf_se"], inf_b["w_c_inf"], inf_b["w_c_inf_se"]
+            )
+        )
+    elif inf_a.get("ok") != inf_b.get("ok"):
+        rows.append(_row("w_c_inf", np.inf, np.nan, inf_a.get("w_c_inf", np.nan), np.nan, np.nan, np.nan))
+    return rows
+
+
+def compare_studies(results_a: str | Path, results_b: str | Path, confidence: float = 0.95) -> pd.DataFrame:
+    """One row per observable both studies have: both values and errors, z (or the KS p for F(s)),
+    and whether the two are indistinguishable at 95 %. ``confidence`` is the level of the heights'
+    intervals (the studies' ``statistics.confidence``)."""
+    a, b = Path(results_a), Path(results_b)
+    stats_a, stats_b = a / "statistics", b / "statistics"
+    rows = _grains(_by_length(a, "bank.parquet"), _by_length(b, "bank.parquet"))
+    rows += _heights(
+        pd.read_parquet(stats_a / "heights.parquet"), pd.read_parquet(stats_b / "heights.parquet"), confidence
+    )
+    rows += _avalanches(_by_length(a, "discharges.parquet"), _by_length(b, "discharges.parquet"))
+    rows += _critical_widths(
+        pd.read_parquet(stats_a / "peaks.parquet"),
+        pd.read_parquet(stats_b / "peaks.parquet"),
+        json.loads((stats_a / "critical_width.json").read_text()),
+        json.loads((stats_b / "critical_width.json").read_text()),
+    )
+    return pd.DataFrame(rows)
+
+
+def comparison_verdict(table: pd.DataFrame) -> dict:
+    """The counts of :func:`difference_counts`, the largest |z|, the smallest KS p, and how many
+    observables are identical in the two (an F(s) when its samples are); ``consistent``: no more
+    single differences than chance gives, none family-wise."""
+    z = table["z"].abs()
+    return {
+        **difference_counts(table),
+        "identical": int(table["identical"].sum()),
+        "largest_abs_z": float(z.max()) if z.notna().any() else None,
+        "smallest_ks_p": float(table["ks_p"].min()) if table["ks_p"].notna().any() else None,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(
+        prog="python -m pilesim.verification.study_comparison", description=__doc__.splitlines()[0]
+    )
+    ap.add_argument("results_a", help="results/ of the first study")
+    ap.add_argument("results_b", help="results/ of the second study, of the same configuration")
+    ap.add_argument("--confidence", type=float, default=0.95, help="level of the heights' intervals")
+    ap.add_argument("--table", help="write every compared observable to this CSV")
+    args = ap.parse_args(argv)
+    table = compare_studies(args.results_a, args.results_b, args.confidence)
+    if args.table:
+        table.to_csv(args.table, index=False)
+    by_kind = {k: comparison_verdict(g) for k, g in table.groupby("observable")}
+    json.dump({"all": comparison_verdict(table), "by_observable": by_kind}, sys.stdout, indent=1)
+    print()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
