@@ -2,7 +2,9 @@
 
 Scene: an L = 75 pile of about 500 grains at rest (``data/bench_pile_L75.parquet``,
 made by ``pilesim.deposit(75, seed=1)`` with every stage at ``Params.dt_safety``, the first
-landing's steps; ``--rebuild-fixture`` makes it again, bit-identical),
+landing's steps, and kept as it was made: ``--rebuild-fixture`` deposits it again, bit-identical
+up to the twenty-first landing's engine, another pile of the same protocol since the kernels
+fuse multiply-adds),
 a hole of width 5 opened at the centre, 100 000 steps at dt = 1e-3, one core.
 Compile time is measured separately and excluded; the run is repeated and the
 median reported.  A second, instrumented pass splits the time into neighbour

@@ -5,12 +5,13 @@ import math
 
 from numba import njit
 
+from .compile import KERNEL
 from .contacts import normal_force, tangential_spring
 from .floor import FLOOR_WINDOW, site_offset, touched_range
 from .state import FloatInfo, IntInfo, Status
 
 
-@njit(cache=True, boundscheck=False, error_model="numpy")
+@njit(**KERNEL)
 def compute_forces(n, grains, verlet, boundary, law, dt, run):
     """Net force and torque on grains 0..n-1 at the current positions and (half-step) velocities.
 

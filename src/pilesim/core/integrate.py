@@ -13,6 +13,7 @@ kick and drift already done in the interrupted step).
 
 from numba import njit
 
+from .compile import KERNEL
 from .forces import compute_forces
 from .neighbours import build_verlet_list
 from .state import Counter, Status
@@ -20,7 +21,7 @@ from .state import Counter, Status
 _HUGE = 1.0e12
 
 
-@njit(cache=True, boundscheck=False, error_model="numpy")
+@njit(**KERNEL)
 def compact(n, grains, verlet, boundary, run):
     """Drop grains below ``boundary.removal_y``, keeping order, list rows and springs; returns the new n."""
     ids, x, y, vx, vy, om = grains.ids, grains.x, grains.y, grains.vx, grains.vy, grains.om
@@ -75,7 +76,7 @@ def compact(n, grains, verlet, boundary, run):
     return kept
 
 
-@njit(cache=True, boundscheck=False, error_model="numpy")
+@njit(**KERNEL)
 def advance(nsteps, resume, dt, grains, verlet, boundary, law, run):
     """Advance up to ``nsteps`` steps; returns a :class:`Status`, completed steps in counters[STEPS].
 

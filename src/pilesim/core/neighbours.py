@@ -11,8 +11,10 @@ import math
 
 from numba import njit
 
+from .compile import KERNEL
 
-@njit(cache=True, boundscheck=False, error_model="numpy")
+
+@njit(**KERNEL)
 def build_verlet_list(n, grains, verlet, gamma_coef):
     """Rebuild the list for grains 0..n-1; returns -1, or the grain whose row overflowed.
 
