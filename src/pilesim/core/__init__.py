@@ -11,6 +11,7 @@ One concept per module:
 * :mod:`forces`     -- all contact forces of one step
 * :mod:`integrate`  -- velocity Verlet time loop, removal and compaction
 * :mod:`figures`    -- the figures of merit of a state (largest force, kinetic energy, mass)
+* :mod:`compile`    -- the compile options the time-stepping kernels share (fused multiply-adds)
 
 Numba's ``cache=True`` keys a cached function on its own file only, so an edit
 to an inlined helper in another module would leave a stale kernel.  The cache

@@ -6,7 +6,8 @@ has the instruction.  It is the only fast-math flag the engine takes: NaN and in
 their IEEE meaning (the non-finite checks rely on it), no sum is reassociated, and no division
 or square root is replaced by an approximation.  A state still follows from its inputs bit for
 bit on a given machine; a CPU without FMA (older than x86-64-v3) rounds differently.  What it
-saves and what it moves is measured in docs/performance.md ("Fused multiply-adds").
+saves and what it moves is measured in docs/performance.md ("Fused multiply-adds"), and
+:mod:`pilesim.verification.study_comparison` compares two studies run either way.
 """
 
 #: options of every kernel that advances a state (forces, neighbour list, time loop)

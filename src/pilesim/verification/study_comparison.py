@@ -15,7 +15,11 @@ the figures' own numbers, read from two ``results/`` directories of the same con
 Each deviation is z = difference / combined error (treating the two studies as independent, which
 is conservative where they share piles' seeds), and the verdict counts them as the time-step study
 does (:func:`pilesim.verification.dt_observables.difference_counts`): how many differ at 95 % each,
-how many would by chance, and how many at family-wise 95 % (Holm).
+how many would by chance, and how many at family-wise 95 % (Holm). Those counts take the
+observables as independent, and the observables of one L are not: they share its piles, so a bank
+whose N lies off its mean moves the heights where the outlet clogs and the avalanche sizes where it
+does not, all together. Flags that cluster at one L and follow its N are a question for more piles of
+that L (deposit more with both versions), not a verdict on the change.
 
 ``python -m pilesim.verification.study_comparison RESULTS_A RESULTS_B`` prints the verdict as JSON;
 ``--table FILE.csv`` writes every row.
