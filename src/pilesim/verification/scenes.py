@@ -150,3 +150,5 @@ STABILITY_SCENES = {
     # a 3-2-1 pyramid of light grains: pairs and floor contacts at once
     "heap": ([[-0.96, 0.53], [0.0, 0.53], [0.96, 0.53], [-0.48, 1.36], [0.48, 1.36], [0.0, 2.19]], [0.95] * 6),
 }
+#: scenes whose grains stay in the box at every stable step (a heap may shed one over the sides)
+CONFINED_SCENES = frozenset({"groove"})

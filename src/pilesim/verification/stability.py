@@ -10,7 +10,7 @@ from ..equilibrium import EquilibriumCriteria
 from ..errors import StabilityError
 from ..params import Floor, Params
 from ..simulation import Simulation
-from .scenes import STABILITY_SCENES, collision, mechanical_energy, restitution
+from .scenes import CONFINED_SCENES, STABILITY_SCENES, collision, mechanical_energy, restitution
 from .settings import DEFAULTS
 
 
@@ -20,11 +20,16 @@ def measured_bound(
     """Largest dt (bisection) at which the scene's mechanical energy does not grow; the explicit-dt refusal is bypassed.
 
     Near the bound the growth per step is small, so the energy after 10 000
-    steps is compared with that after 2 000 (it is conserved or decays when stable)."""
+    steps is compared with that after 2 000 (it is conserved or decays when stable).
+    In a confined scene (:data:`CONFINED_SCENES`: a grain in a groove) a trial step that
+    loses a grain is unstable too: above the bound the grain can be flung out of the box,
+    and the scene's energy would then read as decayed. (A heap may shed a grain over the
+    sides at a stable step: there only the energy counts.)"""
     derived = params.stability_bound()
     positions, diameters = STABILITY_SCENES[scene]
 
-    def stable(dt: float) -> bool:
+    def run(dt: float) -> tuple[bool, int]:
+        """(energy did not grow, grains left in the box)."""
         sim = Simulation(positions, diameters, params=params.replace(dt=derived * 0.5), floor=Floor(6.0))
         sim.set_time_step(dt, allow_unstable=True)  # built with a legal step, then run at the trial one
         try:
@@ -32,14 +37,19 @@ def measured_bound(
             early = mechanical_energy(sim)
             sim.step(8000)
         except StabilityError:
-            return False
+            return False, 0
         late = mechanical_energy(sim)
         # energies are measured from the floor (y = 0): positive and O(1)
-        return bool(np.isfinite(late) and late <= early + 1e-3 * abs(early) + 1e-9)
+        return bool(np.isfinite(late) and late <= early + 1e-3 * abs(early) + 1e-9), sim.n
 
     lo, hi = derived * lo_frac, derived * hi_frac
-    if not stable(lo):
+    if not run(lo)[0]:
         return float("nan")
+
+    def stable(dt: float) -> bool:
+        ok, left = run(dt)
+        return ok and (left == len(diameters) or scene not in CONFINED_SCENES)
+
     for _ in range(iterations):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if stable(mid) else (lo, mid)
