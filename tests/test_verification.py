@@ -272,8 +272,11 @@ def test_the_defaults_are_compared_with_every_stage_at_the_finest_step():
     assert set(dflt["observable"]) == set(ref["observable"])
     v = verdict(t, by="setting")
     assert list(v["setting"]) == ["reference", "defaults"] and v["differ"].iloc[0] == 0
-    # the finest step costs more per discharge than the defaults
-    assert v["cpu_s_per_discharge"].iloc[0] > v["cpu_s_per_discharge"].iloc[1]
+    # the finest step costs more: per pile of the deposition, whose simulated time the rain fixes (a
+    # discharge's need not at this size: one that clogs at once runs 1 944 steps at the finest step,
+    # one that drains 20 000 at the defaults, and 4 piles decide which way the mean goes)
+    cost = verdict(t, cpu="cpu_s_deposit_per_pile", by="setting")["cpu_s_deposit_per_pile"]
+    assert cost.iloc[0] > 2 * cost.iloc[1]
 
 
 def test_holm_rejects_in_step_down_order():
