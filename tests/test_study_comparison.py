@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from pilesim.io import write_table
 from pilesim.verification.study_comparison import compare_studies, comparison_verdict, main
 
 WIDTHS = np.arange(1.0, 7.0, 0.5)
@@ -23,9 +24,8 @@ def _study(path, seed, height_shift=None, size_factor=None):
     for length in LENGTHS:
         d = path / f"L{length:g}"
         d.mkdir(parents=True)
-        pd.DataFrame({"L": length, "pile_id": np.arange(PILES), "N": rng.normal(10 * length, 5, PILES)}).to_parquet(
-            d / "bank.parquet"
-        )
+        bank = pd.DataFrame({"L": length, "pile_id": np.arange(PILES), "N": rng.normal(10 * length, 5, PILES)})
+        write_table(bank, d / "bank.parquet")
         rows = []
         for w in WIDTHS:
             h = rng.normal(0.1 * length / w, 0.02 * length, PILES) / length
@@ -47,12 +47,12 @@ def _study(path, seed, height_shift=None, size_factor=None):
                     "sigma_se": h.std(ddof=1) / np.sqrt(2 * (PILES - 1)),
                 }
             )
-        pd.concat(rows).to_parquet(d / "discharges.parquet")
+        write_table(pd.concat(rows), d / "discharges.parquet")
         peaks.append({"L": length, "w_c": 3.0 + length / 50 + rng.normal(0, 0.05), "w_c_se": 0.05, "ok": True})
     stats = path / "statistics"
     stats.mkdir()
-    pd.DataFrame(heights).to_parquet(stats / "heights.parquet")
-    pd.DataFrame(peaks).to_parquet(stats / "peaks.parquet")
+    write_table(pd.DataFrame(heights), stats / "heights.parquet")
+    write_table(pd.DataFrame(peaks), stats / "peaks.parquet")
     inf = {"ok": True, "w_c_inf": 5.0 + rng.normal(0, 0.1), "w_c_inf_se": 0.1}
     (stats / "critical_width.json").write_text(json.dumps(inf))
     return path

@@ -190,6 +190,20 @@ def _keyed(obs: list[dict]) -> dict:
     return {(o["observable"], o["w"] if np.isfinite(o["w"]) else None): o for o in obs}
 
 
+def deviation(value: float, error: float, ref: float, ref_error: float) -> float:
+    """z of two independent estimates: their difference over the combined error. 0 where neither has
+    a value (no peak fitted at this size: no difference to detect) or both are exact and equal (every
+    pile drained: h = 0 at this w); NaN where only one has a value or no error judges the difference."""
+    err = math.hypot(error, ref_error) if np.isfinite(error) and np.isfinite(ref_error) else np.nan
+    if not np.isfinite(value) and not np.isfinite(ref):
+        return 0.0
+    if err > 0:
+        return (value - ref) / err
+    if value == ref:
+        return 0.0
+    return np.nan
+
+
 def _compared(obs, ref: dict, is_reference: bool, base: dict, ns, d, cpu_dep: float, cpu_dis: float) -> list[dict]:
     """The rows of one run's observables against the reference's (independent samples): z from the
     two errors, F(s) by a two-sample KS test."""
@@ -201,15 +215,7 @@ def _compared(obs, ref: dict, is_reference: bool, base: dict, ns, d, cpu_dep: fl
             p = float(ks_2samp(o["sample"], r["sample"]).pvalue) if not is_reference else 1.0
             same = p > 0.05
         elif r is not None:
-            err = math.hypot(o["error"], r["error"]) if np.isfinite(o["error"]) and np.isfinite(r["error"]) else np.nan
-            if is_reference:
-                z = 0.0
-            elif not np.isfinite(o["value"]) and not np.isfinite(r["value"]):
-                z = 0.0  # neither has it (no peak fitted at this size): no difference to detect
-            elif err > 0:
-                z = (o["value"] - r["value"]) / err
-            elif o["value"] == r["value"]:
-                z = 0.0  # both exact (e.g. every pile drained: h = 0 at this w)
+            z = 0.0 if is_reference else deviation(o["value"], o["error"], r["value"], r["error"])
             same = bool(np.isfinite(z) and abs(z) < Z95)
         else:
             same = False

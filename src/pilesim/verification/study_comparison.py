@@ -37,17 +37,12 @@ import numpy as np
 import pandas as pd
 from scipy.stats import ks_2samp, norm
 
-from .dt_observables import Z95, difference_counts
+from ..io import read_json, read_table
+from .dt_observables import Z95, deviation, difference_counts
 
 
 def _row(observable: str, length: float, w: float, a: float, ea: float, b: float, eb: float) -> dict:
-    err = math.hypot(ea, eb) if np.isfinite(ea) and np.isfinite(eb) else np.nan
-    if a == b or (not np.isfinite(a) and not np.isfinite(b)):
-        z = 0.0  # the same value (e.g. every pile drained: h = 0), or neither has one
-    elif np.isfinite(err) and err > 0:
-        z = (a - b) / err
-    else:
-        z = np.nan  # a value on one side only, or no error to judge a difference by: a difference
+    z = deviation(a, ea, b, eb)
     return {
         "observable": observable,
         "L": length,
@@ -66,7 +61,7 @@ def _row(observable: str, length: float, w: float, a: float, ea: float, b: float
 def _by_length(results: Path, name: str) -> dict[float, pd.DataFrame]:
     out = {}
     for path in sorted(results.glob(f"L*/{name}")):
-        table = pd.read_parquet(path)
+        table = read_table(path)
         if len(table):
             out[float(table["L"].iloc[0])] = table
     return out
@@ -135,15 +130,13 @@ def compare_studies(results_a: str | Path, results_b: str | Path, confidence: fl
     a, b = Path(results_a), Path(results_b)
     stats_a, stats_b = a / "statistics", b / "statistics"
     rows = _grains(_by_length(a, "bank.parquet"), _by_length(b, "bank.parquet"))
-    rows += _heights(
-        pd.read_parquet(stats_a / "heights.parquet"), pd.read_parquet(stats_b / "heights.parquet"), confidence
-    )
+    rows += _heights(read_table(stats_a / "heights.parquet"), read_table(stats_b / "heights.parquet"), confidence)
     rows += _avalanches(_by_length(a, "discharges.parquet"), _by_length(b, "discharges.parquet"))
     rows += _critical_widths(
-        pd.read_parquet(stats_a / "peaks.parquet"),
-        pd.read_parquet(stats_b / "peaks.parquet"),
-        json.loads((stats_a / "critical_width.json").read_text()),
-        json.loads((stats_b / "critical_width.json").read_text()),
+        read_table(stats_a / "peaks.parquet"),
+        read_table(stats_b / "peaks.parquet"),
+        read_json(stats_a / "critical_width.json"),
+        read_json(stats_b / "critical_width.json"),
     )
     return pd.DataFrame(rows)
 
