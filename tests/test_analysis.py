@@ -59,6 +59,7 @@ def test_the_bootstrap_fits_on_several_processes_give_the_same_centres_bit_for_b
         w = np.arange(1.0, 7.01, 0.5)
         reps = fits.gaussian(w, 0.1, centre, 0.6, 0.01) + rng.normal(0, 0.004, (n_reps, w.size))
         reps[0] = 0.05  # flat: its fit has no peak inside, NaN
+        reps[-2:] = reps[1]  # repeated resamples, fitted once
         tasks[key] = (w, reps, np.full(w.size, 0.004))
     one = fits.bootstrap_centres_in_parallel(tasks, workers=1)
     two = fits.bootstrap_centres_in_parallel(tasks, workers=2)
@@ -66,6 +67,27 @@ def test_the_bootstrap_fits_on_several_processes_give_the_same_centres_bit_for_b
         alone = fits.bootstrap_centres(w, reps, err)
         assert np.isnan(alone[0]) and np.all(np.isfinite(alone[1:]))
         assert one[key].tobytes() == two[key].tobytes() == alone.tobytes()
+
+
+def test_the_bootstrap_fits_each_distinct_replicate_once_and_gives_every_replicate_its_own_fit(monkeypatch):
+    # a small bank's resamples repeat: 3 distinct curves (one without a peak) in 12 replicates, in
+    # shuffled order, and one that differs from another in a single bit
+    rng = np.random.default_rng(5)
+    w = np.arange(1.0, 7.01, 0.5)
+    curves = fits.gaussian(w, 0.1, 3.0, 0.6, 0.01) + rng.normal(0, 0.004, (3, w.size))
+    curves[2] = 0.05
+    reps = curves[rng.permutation(np.arange(12) % 3)]
+    reps[-1] = reps[0]
+    reps[-1, 4] = np.nextafter(reps[-1, 4], 1.0)
+    err = np.full(w.size, 0.004)
+    one_by_one = np.array([f.centre if (f := fits.fit_peak(w, row, err)).ok else np.nan for row in reps])
+    calls = []
+    fit_peak = fits.fit_peak
+    monkeypatch.setattr(fits, "fit_peak", lambda *a, **k: calls.append(1) or fit_peak(*a, **k))
+    centres = fits.bootstrap_centres(w, reps, err)
+    assert len(calls) == 4  # three curves, and the one a bit away from its first
+    assert centres.tobytes() == one_by_one.tobytes()
+    assert np.isnan(centres).sum() == np.sum(np.all(reps == 0.05, axis=1))
 
 
 def test_monotonic_data_has_no_peak_inside():

@@ -153,10 +153,21 @@ def fit_peak(w, sigma, sigma_err=None, model: str = PEAK_MODEL, window: float | 
     )
 
 
-def bootstrap_centres(
-    w, sigma_replicates: np.ndarray, sigma_err, model: str = PEAK_MODEL, window: float | None = PEAK_WINDOW
-) -> np.ndarray:
-    """w_c of each bootstrap replicate of sigma(w) (NaN where that fit failed)."""
+def distinct_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(the distinct rows of ``rows`` in order of first appearance, each row's index among them).
+
+    Rows are the same when their bytes are: a fit of the same bytes gives the same bytes, so fitting
+    each distinct row once and scattering the results back changes no result, bit for bit.
+    """
+    rows = np.ascontiguousarray(rows, dtype=float)
+    first: dict[bytes, int] = {}
+    index = np.array([first.setdefault(row.tobytes(), len(first)) for row in rows], dtype=np.int64)
+    # the distinct rows are numbered in order of first appearance, so each one's first index is sorted
+    _, first_appearance = np.unique(index, return_index=True)
+    return rows[first_appearance], index
+
+
+def _fitted_centres(w, sigma_replicates: np.ndarray, sigma_err, model: str, window: float | None) -> np.ndarray:
     out = np.full(sigma_replicates.shape[0], np.nan)
     for b, row in enumerate(sigma_replicates):
         f = fit_peak(w, row, sigma_err, model, window)
@@ -165,28 +176,41 @@ def bootstrap_centres(
     return out
 
 
+def bootstrap_centres(
+    w, sigma_replicates: np.ndarray, sigma_err, model: str = PEAK_MODEL, window: float | None = PEAK_WINDOW
+) -> np.ndarray:
+    """w_c of each bootstrap replicate of sigma(w) (NaN where that fit failed).
+
+    Each distinct replicate is fitted once: a small bank has few distinct resamples (4 piles give at
+    most 35), and their fits in a flat valley take thousands of steps each.
+    """
+    unique, index = distinct_rows(sigma_replicates)
+    return _fitted_centres(w, unique, sigma_err, model, window)[index]
+
+
 def bootstrap_centres_in_parallel(
     tasks: dict, model: str = PEAK_MODEL, window: float | None = PEAK_WINDOW, workers: int = 1
 ) -> dict:
     """:func:`bootstrap_centres` of every ``key: (w, sigma_replicates, sigma_err)``, over ``workers`` processes.
 
     Each replicate's fit depends on that replicate alone, so the centres are the same, bit for
-    bit, whatever the number of workers; the replicates of every key are split into chunks that
-    are all queued at once, so a large L does not leave the other workers idle.
+    bit, whatever the number of workers; the distinct replicates of every key are split into chunks
+    that are all queued at once, so a large L does not leave the other workers idle.
     """
     if workers <= 1:
         return {key: bootstrap_centres(w, reps, err, model, window) for key, (w, reps, err) in tasks.items()}
     from concurrent.futures import ProcessPoolExecutor
 
+    distinct = {key: distinct_rows(reps) for key, (_, reps, _) in tasks.items()}
     with ProcessPoolExecutor(max_workers=workers) as pool:
         futures = {
             key: [
-                pool.submit(bootstrap_centres, w, chunk, err, model, window)
-                for chunk in np.array_split(reps, max(1, min(4 * workers, reps.shape[0])))
+                pool.submit(_fitted_centres, w, chunk, err, model, window)
+                for chunk in np.array_split(distinct[key][0], max(1, min(4 * workers, distinct[key][0].shape[0])))
             ]
-            for key, (w, reps, err) in tasks.items()
+            for key, (w, _, err) in tasks.items()
         }
-        return {key: np.concatenate([f.result() for f in parts]) for key, parts in futures.items()}
+        return {key: np.concatenate([f.result() for f in parts])[distinct[key][1]] for key, parts in futures.items()}
 
 
 @dataclass
