@@ -22,8 +22,10 @@ def test_derived_bound_is_safe_and_tight_for_the_groove(zeta):
     p = Params(damping_ratio=zeta)
     derived = p.stability_bound()
     measured = v.measured_bound(p, "groove")
-    # the groove is the mode the bound is derived from: it must hold, and not be loose by much
-    assert derived <= measured <= 1.1 * derived
+    # the groove is the mode the bound is derived from: it must hold, and not be loose by much (the
+    # scan's first unstable step is 1.005-1.025 of it over the stability study's 8 cases; 1.1 while the
+    # measure was a bisection, which landed anywhere in the band of interleaved steps up to 1.08)
+    assert derived <= measured <= 1.05 * derived
     assert v.measured_bound(p, "heap") >= derived
 
 

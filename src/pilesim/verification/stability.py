@@ -15,21 +15,28 @@ from .settings import DEFAULTS
 
 
 def measured_bound(
-    params: Params, scene: str, lo_frac: float = 0.5, hi_frac: float = 3.0, iterations: int = 12
+    params: Params, scene: str, lo_frac: float = 0.5, hi_frac: float = 3.0, resolution: float = 0.005
 ) -> float:
-    """Largest dt (bisection) at which the scene's mechanical energy does not grow; the explicit-dt refusal is bypassed.
+    """The last stable dt before the first unstable one, scanning up from ``lo_frac`` of the derived
+    bound in steps of ``resolution`` of it (NaN if ``lo_frac`` is unstable; ``hi_frac`` of it if no step
+    up to there is); the explicit-dt refusal is bypassed.
 
-    Near the bound the growth per step is small, so the energy after 10 000
-    steps is compared with that after 2 000 (it is conserved or decays when stable).
-    In a confined scene (:data:`CONFINED_SCENES`: a grain in a groove) a trial step that
-    loses a grain is unstable too: above the bound the grain can be flung out of the box,
-    and the scene's energy would then read as decayed. (A heap may shed a grain over the
-    sides at a stable step: there only the energy counts.)"""
+    A trial step is stable when the scene's mechanical energy after 10 000 steps has not grown over
+    that after 2 000 (near the bound the growth per step is small; a stable run conserves or loses
+    energy). In a confined scene (:data:`CONFINED_SCENES`: a grain in a groove) a trial step that
+    loses a grain is unstable too: above the bound the grain can be flung out of the box, and the
+    scene's energy would then read as decayed. (A heap may shed a grain over the sides at a stable
+    step: there only the energy counts.)
+
+    A scan, not a bisection: just above the bound the unstable mode saturates once its contact opens,
+    so stable and unstable trial steps interleave over several per cent (the groove: from 1.01 to 1.08
+    of the bound), and a bisection would land anywhere in that band depending on its path. The first
+    unstable step is well defined, and the scan costs some 100–500 short runs of a few grains.
+    """
     derived = params.stability_bound()
     positions, diameters = STABILITY_SCENES[scene]
 
-    def run(dt: float) -> tuple[bool, int]:
-        """(energy did not grow, grains left in the box)."""
+    def stable(dt: float) -> bool:
         sim = Simulation(positions, diameters, params=params.replace(dt=derived * 0.5), floor=Floor(6.0))
         sim.set_time_step(dt, allow_unstable=True)  # built with a legal step, then run at the trial one
         try:
@@ -37,23 +44,21 @@ def measured_bound(
             early = mechanical_energy(sim)
             sim.step(8000)
         except StabilityError:
-            return False, 0
+            return False
         late = mechanical_energy(sim)
         # energies are measured from the floor (y = 0): positive and O(1)
-        return bool(np.isfinite(late) and late <= early + 1e-3 * abs(early) + 1e-9), sim.n
+        grew = not (np.isfinite(late) and late <= early + 1e-3 * abs(early) + 1e-9)
+        lost = sim.n < len(diameters) and scene in CONFINED_SCENES
+        return not (grew or lost)
 
-    lo, hi = derived * lo_frac, derived * hi_frac
-    if not run(lo)[0]:
-        return float("nan")
-
-    def stable(dt: float) -> bool:
-        ok, left = run(dt)
-        return ok and (left == len(diameters) or scene not in CONFINED_SCENES)
-
-    for _ in range(iterations):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if stable(mid) else (lo, mid)
-    return lo
+    trials = int(round((hi_frac - lo_frac) / resolution))
+    last = float("nan")
+    for k in range(trials + 1):
+        dt = derived * (lo_frac + k * resolution)
+        if not stable(dt):
+            return last
+        last = dt
+    return last
 
 
 def stability(kns=DEFAULTS.stiff_kn, ratios=DEFAULTS.kt_over_kn) -> pd.DataFrame:
