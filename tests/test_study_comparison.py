@@ -9,33 +9,52 @@ import pandas as pd
 import pytest
 
 from pilesim.io import write_table
-from pilesim.verification.study_comparison import compare_studies, comparison_verdict, main
+from pilesim.verification.study_comparison import compare_studies, comparison_verdict, main, pile_permutation
 
 WIDTHS = np.arange(1.0, 7.0, 0.5)
 LENGTHS = (25.0, 50.0)
 PILES = 400
 
 
-def _study(path, seed, height_shift=None, size_factor=None):
+def _study(path, seed, height_shift=None, size_factor=None, piles=PILES, tied=False, bank_shift=None):
     """A study's results/: per L a bank and its discharges at every w; heights and peaks from them
-    as the statistics would give (means with bootstrap-like intervals from the sample's own error)."""
+    as the statistics would give (means with bootstrap-like intervals from the sample's own error).
+
+    ``tied``: every pile's heights follow its N (a bank with more grains clogs higher), so that one
+    bank's N moves all the heights of its L together; ``bank_shift`` (L, shift in N's spreads): that
+    bank's N is drawn that much higher, its heights following if tied."""
     rng = np.random.default_rng(seed)
     heights, peaks = [], []
     for length in LENGTHS:
         d = path / f"L{length:g}"
         d.mkdir(parents=True)
-        bank = pd.DataFrame({"L": length, "pile_id": np.arange(PILES), "N": rng.normal(10 * length, 5, PILES)})
+        excess = rng.normal(0, 1, piles)  # each pile's N in its spreads from the mean
+        if bank_shift and bank_shift[0] == length:
+            excess = excess + bank_shift[1]
+        bank = pd.DataFrame({"L": length, "pile_id": np.arange(piles), "N": 10 * length + 5 * excess})
         write_table(bank, d / "bank.parquet")
         rows = []
         for w in WIDTHS:
-            h = rng.normal(0.1 * length / w, 0.02 * length, PILES) / length
+            h = rng.normal(0.1 * length / w, 0.02 * length, piles) / length
+            if tied:
+                h = 0.1 / w * (1 + 0.3 * excess) + rng.normal(0, 0.002, piles)
             if height_shift and height_shift[:2] == (length, w):
                 h = h + height_shift[2]
-            sizes = rng.geometric(0.05 * 4 / w, PILES)
+            sizes = rng.geometric(0.05 * 4 / w, piles)
             if size_factor and size_factor[:2] == (length, w):
                 sizes = sizes * size_factor[2]
-            rows.append(pd.DataFrame({"L": length, "w": w, "pile_id": np.arange(PILES), "avalanche_size": sizes}))
-            se = h.std(ddof=1) / np.sqrt(PILES)
+            rows.append(
+                pd.DataFrame(
+                    {
+                        "L": length,
+                        "w": w,
+                        "pile_id": np.arange(piles),
+                        "avalanche_size": sizes,
+                        "centre_height_over_L": h,
+                    }
+                )
+            )
+            se = h.std(ddof=1) / np.sqrt(piles)
             heights.append(
                 {
                     "L": length,
@@ -44,7 +63,7 @@ def _study(path, seed, height_shift=None, size_factor=None):
                     "mean_lo": h.mean() - 1.96 * se,
                     "mean_hi": h.mean() + 1.96 * se,
                     "sigma_h_over_L": h.std(ddof=1),
-                    "sigma_se": h.std(ddof=1) / np.sqrt(2 * (PILES - 1)),
+                    "sigma_se": h.std(ddof=1) / np.sqrt(2 * (piles - 1)),
                 }
             )
         write_table(pd.concat(rows), d / "discharges.parquet")
@@ -98,7 +117,42 @@ def test_a_moved_observable_is_found_where_it_moved(tmp_path, moved, observable)
 
 def test_the_command_prints_the_verdict_as_json(tmp_path, capsys):
     a = _study(tmp_path / "a", seed=1)
-    assert main([str(a), str(a), "--table", str(tmp_path / "rows.csv")]) == 0
+    assert main([str(a), str(a), "--table", str(tmp_path / "rows.csv"), "--deals", "20"]) == 0
     out = json.loads(capsys.readouterr().out)
+    assert out["pile_permutation"]["all"]["flags"] == 0 and out["pile_permutation"]["all"]["p"] == 1.0
     assert out["all"]["consistent"] and out["by_observable"]["F(s)"]["identical"] == len(LENGTHS) * WIDTHS.size
     assert len(pd.read_csv(tmp_path / "rows.csv")) == out["all"]["observables"]
+
+
+def test_a_study_dealt_against_itself_flags_nothing(tmp_path):
+    a = _study(tmp_path / "a", seed=1, piles=20)
+    out = pile_permutation(a, a, deals=50, seed=0)
+    assert set(out) == {f"{length:g}" for length in LENGTHS} | {"all"}
+    for length in LENGTHS:
+        row = out[f"{length:g}"]
+        assert row["observables"] == 1 + 3 * WIDTHS.size and row["piles"] == [20, 20]
+        assert row["flags"] == 0 and row["p"] == 1.0
+    assert pile_permutation(a, a, deals=50, seed=0) == out  # the same seed deals the same
+
+
+def test_the_pile_permutation_keeps_its_level_where_one_bank_moves_every_observable_of_its_l(tmp_path):
+    # same distributions, heights tied to N: a bank drawn high moves N and every height of its L
+    # together, so counting those as independent rejects far more often than 5 % (29 of 200 such
+    # pairs of 12 piles; 10 of these 40), while dealing the piles again keeps the correlation in the
+    # null (6 of 200; 0 of these 40)
+    naive = dealt = 0
+    for r in range(40):
+        a = _study(tmp_path / f"a{r}", seed=100 + 2 * r, piles=12, tied=True)
+        b = _study(tmp_path / f"b{r}", seed=101 + 2 * r, piles=12, tied=True)
+        naive += not comparison_verdict(compare_studies(a, b))["consistent"]
+        dealt += pile_permutation(a, b, deals=200, seed=0)["all"]["p"] < 0.05
+    assert dealt <= 6  # 2 expected of 40 at the 5 % level; 7 or more has a chance under 1 %
+    assert naive >= dealt + 3
+
+
+def test_a_bank_drawn_from_another_distribution_is_found_by_dealing_its_piles(tmp_path):
+    a = _study(tmp_path / "a", seed=1, piles=20, tied=True)
+    b = _study(tmp_path / "b", seed=2, piles=20, tied=True, bank_shift=(25.0, 1.0))  # N one spread higher
+    out = pile_permutation(a, b, deals=200, seed=0)
+    assert out["25"]["p"] <= 0.01 and out["25"]["flags"] > out["25"]["null_95"]
+    assert out["50"]["p"] > 0.05

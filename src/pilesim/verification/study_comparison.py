@@ -21,6 +21,15 @@ whose N lies off its mean moves the heights where the outlet clogs and the avala
 does not, all together. Flags that cluster at one L and follow its N are a question for more piles of
 that L (deposit more with both versions), not a verdict on the change.
 
+:func:`pile_permutation` is the test that takes the piles as the unit: at each L, under the
+hypothesis that the change only drew new samples, the two studies' piles are exchangeable, so the
+piles of both (each with its N, and its h and s at every shared width) are dealt out again at random
+into two studies of the same sizes, and the count of observables of that L that differ at 95 % is
+recounted. The observed count's rank among the dealt ones is its p-value, with every correlation
+between the observables of one L (one bank's N moving its heights and sizes) inside the null. Its
+per-pile statistics are simpler than the table's (Welch z of the means, the delta-method error of
+the standard deviation, an asymptotic KS test), the same for the observed and the dealt piles.
+
 ``python -m pilesim.verification.study_comparison RESULTS_A RESULTS_B`` prints the verdict as JSON;
 ``--table FILE.csv`` writes every row.
 """
@@ -37,6 +46,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import ks_2samp, norm
 
+from ..analysis.statistics import sd_standard_error
 from ..io import read_json, read_table
 from .dt_observables import Z95, deviation, difference_counts
 
@@ -154,6 +164,104 @@ def comparison_verdict(table: pd.DataFrame) -> dict:
     }
 
 
+def _pooled_piles(bank_a, dis_a, bank_b, dis_b) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, list[float]]:
+    """(N [pile], h/L [pile, w], s [pile, w], piles of a, widths) of both studies' piles at one L, a's first,
+    over the widths at which every pile of both was discharged."""
+    tables = []
+    for bank, dis in ((bank_a, dis_a), (bank_b, dis_b)):
+        ids = bank["pile_id"].to_numpy()
+        h = dis.pivot(index="pile_id", columns="w", values="centre_height_over_L").reindex(ids)
+        s = dis.pivot(index="pile_id", columns="w", values="avalanche_size").reindex(ids)
+        tables.append((bank["N"].to_numpy(float), h, s))
+    widths = [w for w in tables[0][1].columns if w in tables[1][1].columns]
+    widths = [w for w in widths if all(t[1][w].notna().all() and t[2][w].notna().all() for t in tables)]
+    n = np.concatenate([t[0] for t in tables])
+    h = np.concatenate([t[1][widths].to_numpy(float) for t in tables])
+    sizes = np.concatenate([t[2][widths].to_numpy(float) for t in tables])
+    return n, h, sizes, int(tables[0][0].size), [float(w) for w in widths]
+
+
+def _group_moments(x: np.ndarray, in_group: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(mean, sd, se of the mean, se of the sd) of the piles ``in_group`` [deal, pile] picks, per column of
+    x [pile, k]: the statistics' own errors (:func:`sd_standard_error`), over NaN where a pile is not picked."""
+    picked = np.where(in_group[:, :, None], x[None, :, :], np.nan)
+    n = in_group.sum(axis=1)[:, None].astype(float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sd = np.nanstd(picked, axis=1, ddof=1)
+        return np.nanmean(picked, axis=1), sd, sd / np.sqrt(n), sd_standard_error(picked, axis=1)
+
+
+def _flagged(za: np.ndarray) -> np.ndarray:
+    with np.errstate(invalid="ignore"):
+        return np.isfinite(za) & (np.abs(za) >= Z95)
+
+
+def _flag_counts(n: np.ndarray, h: np.ndarray, sizes: np.ndarray, in_a: np.ndarray) -> np.ndarray:
+    """The observables of one L that differ at 95 % (N; <h>/L, sigma_h/L and F(s) at each width), per deal."""
+    from scipy.special import kolmogorov
+
+    in_b = ~in_a
+    stats = {}
+    for name, x in (("N", n[:, None]), ("h", h)):
+        stats[name] = [_group_moments(x, g) for g in (in_a, in_b)]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        (ma, sa, ema, esa), (mb, sb, emb, esb) = stats["N"]
+        count = _flagged((mb - ma) / np.hypot(ema, emb)).sum(axis=1)
+        (ma, sa, ema, esa), (mb, sb, emb, esb) = stats["h"]
+        count = count + _flagged((mb - ma) / np.hypot(ema, emb)).sum(axis=1)
+        count = count + _flagged((sb - sa) / np.hypot(esa, esb)).sum(axis=1)
+    na = in_a.sum(axis=1)
+    nb = in_b.sum(axis=1)
+    scale = np.sqrt(na * nb / (na + nb))
+    for k in range(sizes.shape[1]):
+        order = np.argsort(sizes[:, k], kind="stable")
+        v = sizes[order, k]
+        last = np.r_[v[1:] != v[:-1], True]  # the empirical CDFs are compared after each distinct value
+        fa = np.cumsum(in_a[:, order], axis=1)[:, last] / na[:, None]
+        fb = np.cumsum(in_b[:, order], axis=1)[:, last] / nb[:, None]
+        d = np.max(np.abs(fa - fb), axis=1)
+        count = count + (kolmogorov(scale * d) < 0.05)
+    return count
+
+
+def pile_permutation(results_a: str | Path, results_b: str | Path, deals: int = 1000, seed: int = 0) -> dict:
+    """At each L both studies have, the count of its observables that differ at 95 % against the
+    counts of ``deals`` random deals of the pooled piles into two studies of the same sizes (module
+    docstring): ``flags``, ``null_mean``, ``null_95`` (the deals' 95th percentile) and ``p`` (the
+    share of deals, the observed one included, that flag as many or more). ``all`` sums over L, deal
+    by deal (the deals of different L are independent, as their banks are). The same ``seed`` gives
+    the same deals."""
+    a, b = Path(results_a), Path(results_b)
+    banks_a, banks_b = _by_length(a, "bank.parquet"), _by_length(b, "bank.parquet")
+    dis_a, dis_b = _by_length(a, "discharges.parquet"), _by_length(b, "discharges.parquet")
+    rng = np.random.default_rng(seed)
+    out, total = {}, None
+    for length in sorted(set(banks_a) & set(banks_b) & set(dis_a) & set(dis_b)):
+        n, h, sizes, piles_a, widths = _pooled_piles(banks_a[length], dis_a[length], banks_b[length], dis_b[length])
+        in_a = np.zeros((deals + 1, n.size), dtype=bool)
+        in_a[0, :piles_a] = True  # deal 0 is the studies as they are
+        for k in range(1, deals + 1):
+            in_a[k, rng.permutation(n.size)[:piles_a]] = True
+        # in chunks of deals: each holds a [deal, pile, width] copy of the piles' heights
+        counts = np.concatenate([_flag_counts(n, h, sizes, in_a[k : k + 100]) for k in range(0, deals + 1, 100)])
+        total = counts if total is None else total + counts
+        out[f"{length:g}"] = _ranked(counts, 1 + 3 * len(widths)) | {"piles": [piles_a, int(n.size - piles_a)]}
+    if total is not None:
+        out["all"] = _ranked(total, None)
+    return out
+
+
+def _ranked(counts: np.ndarray, observables: int | None) -> dict:
+    null = counts[1:]
+    row = {
+        "flags": int(counts[0]),
+        "null_mean": float(null.mean()) if null.size else None,
+        "null_95": float(np.quantile(null, 0.95)) if null.size else None,
+        "p": float(np.mean(counts >= counts[0])),
+    }
+    return row if observables is None else {"observables": observables, **row}
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
         prog="python -m pilesim.verification.study_comparison", description=__doc__.splitlines()[0]
@@ -162,12 +270,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("results_b", help="results/ of the second study, of the same configuration")
     ap.add_argument("--confidence", type=float, default=0.95, help="level of the heights' intervals")
     ap.add_argument("--table", help="write every compared observable to this CSV")
+    ap.add_argument(
+        "--deals", type=int, default=1000, help="random deals of the piles for the permutation test per L (0: none)"
+    )
+    ap.add_argument("--seed", type=int, default=0, help="seed of the deals")
     args = ap.parse_args(argv)
     table = compare_studies(args.results_a, args.results_b, args.confidence)
     if args.table:
         table.to_csv(args.table, index=False)
     by_kind = {k: comparison_verdict(g) for k, g in table.groupby("observable")}
-    json.dump({"all": comparison_verdict(table), "by_observable": by_kind}, sys.stdout, indent=1)
+    out = {"all": comparison_verdict(table), "by_observable": by_kind}
+    if args.deals > 0:
+        out["pile_permutation"] = pile_permutation(args.results_a, args.results_b, args.deals, args.seed)
+    json.dump(out, sys.stdout, indent=1)
     print()
     return 0
 
