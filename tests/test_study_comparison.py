@@ -9,7 +9,14 @@ import pandas as pd
 import pytest
 
 from pilesim.io import write_table
-from pilesim.verification.study_comparison import compare_studies, comparison_verdict, main, pile_permutation
+from pilesim.verification.dt_observables import Z95, deviation
+from pilesim.verification.study_comparison import (
+    _flagged,
+    compare_studies,
+    comparison_verdict,
+    main,
+    pile_permutation,
+)
 
 WIDTHS = np.arange(1.0, 7.0, 0.5)
 LENGTHS = (25.0, 50.0)
@@ -156,3 +163,23 @@ def test_a_bank_drawn_from_another_distribution_is_found_by_dealing_its_piles(tm
     out = pile_permutation(a, b, deals=200, seed=0)
     assert out["25"]["p"] <= 0.01 and out["25"]["flags"] > out["25"]["null_95"]
     assert out["50"]["p"] > 0.05
+
+
+def test_the_dealt_counts_flag_a_difference_by_the_rule_of_the_table():
+    # the permutation test and the table must call the same pairs different, edge cases included:
+    # both drained (exact and equal), exact and unequal, no value on either or on one side, no error
+    nan = np.nan
+    cases = [
+        (1.0, 0.1, 1.1, 0.1),  # z = 0.71
+        (1.0, 0.1, 1.5, 0.1),  # z = 3.5
+        (1.0, 0.0, 1.0 + 1e-12, 0.0),  # no error judges a difference
+        (0.0, 0.0, 0.0, 0.0),  # every pile drained on both sides
+        (nan, nan, nan, nan),  # neither has a value
+        (nan, nan, 2.0, 0.1),  # only one has
+        (1.0, nan, 1.0, 0.1),  # one error unknown, the values equal
+        (1.0, nan, 2.0, 0.1),  # one error unknown, the values differ
+    ]
+    a, ea, b, eb = (np.array(c) for c in zip(*cases))
+    table_rule = [not (np.isfinite(z) and abs(z) < Z95) for z in (deviation(*c) for c in cases)]
+    assert _flagged(a, ea, b, eb).tolist() == table_rule
+    assert table_rule == [False, True, True, False, False, True, False, True]

@@ -191,9 +191,17 @@ def _group_moments(x: np.ndarray, in_group: np.ndarray) -> tuple[np.ndarray, ...
         return np.nanmean(picked, axis=1), sd, sd / np.sqrt(n), sd_standard_error(picked, axis=1)
 
 
-def _flagged(za: np.ndarray) -> np.ndarray:
-    with np.errstate(invalid="ignore"):
-        return np.isfinite(za) & (np.abs(za) >= Z95)
+def _flagged(a: np.ndarray, ea: np.ndarray, b: np.ndarray, eb: np.ndarray) -> np.ndarray:
+    """Where two estimates differ at 95 %, by the rule of :func:`deviation` (its NaN counts as a
+    difference, as in :func:`compare_studies`): neither has a value, or both are exact and equal,
+    is no difference; a difference that no finite, non-zero error judges is one."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        both_exact = np.isfinite(ea) & np.isfinite(eb)
+        err = np.where(both_exact, np.hypot(ea, eb), np.nan)
+        neither = ~np.isfinite(a) & ~np.isfinite(b)
+        judged = err > 0
+        z = np.where(judged, (b - a) / np.where(judged, err, 1.0), 0.0)
+        return ~neither & np.where(judged, ~(np.abs(z) < Z95), ~(a == b))
 
 
 def _flag_counts(n: np.ndarray, h: np.ndarray, sizes: np.ndarray, in_a: np.ndarray) -> np.ndarray:
@@ -204,12 +212,10 @@ def _flag_counts(n: np.ndarray, h: np.ndarray, sizes: np.ndarray, in_a: np.ndarr
     stats = {}
     for name, x in (("N", n[:, None]), ("h", h)):
         stats[name] = [_group_moments(x, g) for g in (in_a, in_b)]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        (ma, sa, ema, esa), (mb, sb, emb, esb) = stats["N"]
-        count = _flagged((mb - ma) / np.hypot(ema, emb)).sum(axis=1)
-        (ma, sa, ema, esa), (mb, sb, emb, esb) = stats["h"]
-        count = count + _flagged((mb - ma) / np.hypot(ema, emb)).sum(axis=1)
-        count = count + _flagged((sb - sa) / np.hypot(esa, esb)).sum(axis=1)
+    (ma, sa, ema, esa), (mb, sb, emb, esb) = stats["N"]
+    count = _flagged(ma, ema, mb, emb).sum(axis=1)
+    (ma, sa, ema, esa), (mb, sb, emb, esb) = stats["h"]
+    count = count + _flagged(ma, ema, mb, emb).sum(axis=1) + _flagged(sa, esa, sb, esb).sum(axis=1)
     na = in_a.sum(axis=1)
     nb = in_b.sum(axis=1)
     scale = np.sqrt(na * nb / (na + nb))
