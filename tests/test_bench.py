@@ -29,3 +29,28 @@ def test_the_skin_costs_cover_every_stage_length_and_skin():
     # the reference is the first skin: its own ratio is exactly 1
     assert rows[("deposition", 10.0, 0.3)]["ratio_to_first_skin"] == 1.0
     assert rows[("discharge", 10.0, 0.3)]["ratio_to_first_skin"] == 1.0
+
+
+def test_grains_per_step_weighs_each_interval_by_its_steps():
+    from pilesim.bench import grains_per_step
+
+    # 100 grains for 1000 steps, then 40 for 9000 steps: 46 a step, where the mean of the first and
+    # last counts would say 70
+    assert grains_per_step([0, 1000, 1000, 10000], [100, 100, 40, 40]) == 46.0
+    # between two checks the count is taken to fall linearly
+    assert grains_per_step([0, 10], [100, 80]) == 90.0
+    assert grains_per_step([0], [7]) == 7.0
+
+
+def test_the_time_split_of_a_clog_and_of_a_drain():
+    from pilesim.bench import discharge_split
+
+    out = discharge_split([15.0], [0.0, 7.0])
+    closed, open_ = out["rows"]
+    # a floor with no hole loses no grain: every step moves all of them, and no step is of the flow
+    assert closed["avalanche_size"] == 0 and closed["side_losses"] == 0
+    assert closed["grains_per_step"] == closed["grains"] and closed["flow_steps"] == 0
+    # a wide hole drains: the steps moved fewer grains than the pile's, more than those left
+    left = open_["grains"] - open_["avalanche_size"] - open_["side_losses"]
+    assert open_["avalanche_size"] > 0 and left < open_["grains_per_step"] < open_["grains"]
+    assert open_["flow_steps"] + open_["settling_steps"] == open_["steps"] and open_["flow_steps"] > 0

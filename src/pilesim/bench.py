@@ -23,6 +23,7 @@ import statistics
 import sys
 import time
 
+import numpy as np
 from numba import njit
 
 from .core.forces import compute_forces
@@ -259,6 +260,21 @@ def workload(lengths, piles: int, widths, rev: str | None = None, pairs: int = 3
     }
 
 
+def grains_per_step(steps, counts) -> float:
+    """The mean number of grains a step moved, from the grain counts at the checks (steps done,
+    grains in the domain): each interval between two checks at the mean of its two counts. A
+    discharge that drains early spends most of its steps with the grains that stay, which the mean
+    of its first and last counts would overstate."""
+    steps = np.asarray(steps, dtype=float)
+    counts = np.asarray(counts, dtype=float)
+    if steps.size == 0:
+        return float("nan")
+    span = steps[-1] - steps[0]
+    if span <= 0:
+        return float(counts[-1])
+    return float(np.sum(np.diff(steps) * 0.5 * (counts[1:] + counts[:-1])) / span)
+
+
 def discharge_split(lengths, widths, piles: int = 1, seed: int = 2010) -> dict:
     """Where a discharge's time goes, for each L and w: steps of the flow phase (to the last grain
     that left), of the settling phase after it, and the equilibrium checks (count and their own
@@ -304,7 +320,7 @@ def discharge_split(lengths, widths, piles: int = 1, seed: int = 2010) -> dict:
                         "checks": len(checks) - 1,
                         "check_s": check_s,
                         "wall_s": wall,
-                        "grains_per_step": (pile.n + (pile.n - r.avalanche_size - r.side_losses)) / 2,
+                        "grains_per_step": grains_per_step([c[0] for c in checks], [c[2] for c in checks]),
                     }
                 )
     by_length = []
