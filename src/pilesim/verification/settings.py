@@ -33,7 +33,7 @@ class VerificationSettings:
     kt_over_kn: tuple[float, ...] = (0.75, 1.0)
     leaves_out_steps: int = 20000
     free_fall_length: float = 25.0
-    seeds: int = 4
+    seeds: int = 24
     stop_rule_lengths: tuple[float, ...] = (25.0, 50.0, 75.0, 100.0, 125.0)
     stop_rule_piles: int = 6
     stop_rule_margins: tuple[float, ...] = (1.0, 2.0, 3.0, 5.0)
