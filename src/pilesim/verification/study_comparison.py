@@ -191,17 +191,16 @@ def _group_moments(x: np.ndarray, in_group: np.ndarray) -> tuple[np.ndarray, ...
         return np.nanmean(picked, axis=1), sd, sd / np.sqrt(n), sd_standard_error(picked, axis=1)
 
 
+#: :func:`deviation` over arrays, element by element: the table's own rule, not a copy of it
+_deviations = np.vectorize(deviation, otypes=[float])
+
+
 def _flagged(a: np.ndarray, ea: np.ndarray, b: np.ndarray, eb: np.ndarray) -> np.ndarray:
-    """Where two estimates differ at 95 %, by the rule of :func:`deviation` (its NaN counts as a
-    difference, as in :func:`compare_studies`): neither has a value, or both are exact and equal,
-    is no difference; a difference that no finite, non-zero error judges is one."""
-    with np.errstate(invalid="ignore", divide="ignore"):
-        both_exact = np.isfinite(ea) & np.isfinite(eb)
-        err = np.where(both_exact, np.hypot(ea, eb), np.nan)
-        neither = ~np.isfinite(a) & ~np.isfinite(b)
-        judged = err > 0
-        z = np.where(judged, (b - a) / np.where(judged, err, 1.0), 0.0)
-        return ~neither & np.where(judged, ~(np.abs(z) < Z95), ~(a == b))
+    """Where two estimates differ at 95 %, as the table counts them: by :func:`deviation`, whose NaN
+    (only one has a value, or no error judges the difference) is a difference."""
+    with np.errstate(invalid="ignore"):  # the NaN z of a one-sided value, as deviation means it
+        z = _deviations(a, ea, b, eb)
+    return ~(np.isfinite(z) & (np.abs(z) < Z95))
 
 
 def _flag_counts(n: np.ndarray, h: np.ndarray, sizes: np.ndarray, in_a: np.ndarray) -> np.ndarray:
