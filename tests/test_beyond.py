@@ -104,6 +104,7 @@ def test_findings_flag_an_interval_that_misses_its_own_estimate():
     scen = pd.DataFrame(
         [
             {"study": "base", "label": "base (d ± 5 %)", "w_c_inf": 5.0, "w_c_inf_lo": 4.8, "w_c_inf_hi": 5.2}
+            | {"shared_lengths": "25 50 75", "w_c_inf_shared": 5.1, "w_c_inf_shared_lo": 4.6, "w_c_inf_shared_hi": 5.4}
             | {f"dt_{s}_over_bound": v for s, v in zip(("rain", "relaxation", "discharge"), (0.12, 0.24, 0.32))}
         ]
     )
@@ -120,5 +121,47 @@ def test_findings_flag_an_interval_that_misses_its_own_estimate():
     arches = pd.DataFrame({"clogged": [0], "with_arch": [0], "arch_span_over_w": [np.nan]})
     text = findings(scen, piles, forms, arches)
     assert "| 0.12, 0.24, 0.32 |" in text
+    assert "| 5.00 [4.80, 5.20] | 5.10 [4.60, 5.40] |" in text and "every study located w_c(L): 25, 50, 75." in text
     assert "98.00 [83.70, 126.80] |" in text and "122.30 [123.20, 170.30] † |" in text
     assert "† 1 bootstrap interval(s) miss their own estimate" in text and "1 of them locate no w_c" in text
+
+
+def peak_study(lengths, w_c, located=None, replicates=40, seed=0):
+    """A peak table and its bootstrap replicates: w_c(L) at each L with a standard error of 0.1."""
+    rng = np.random.default_rng(seed)
+    located = [True] * len(lengths) if located is None else located
+    peaks = pd.DataFrame({"L": np.asarray(lengths, float), "w_c": w_c, "w_c_se": 0.1, "ok": located})
+    reps = pd.concat(
+        [
+            pd.DataFrame(
+                {"L": float(L), "replicate": np.arange(replicates), "w_c": w + 0.1 * rng.standard_normal(replicates)}
+            )
+            for L, w in zip(lengths, w_c)
+        ],
+        ignore_index=True,
+    )
+    return peaks, reps
+
+
+def test_studies_are_extrapolated_on_the_sizes_they_share():
+    from pilesim.analysis.statistics import critical_width_at_infinity
+    from pilesim.beyond import shared_lengths
+
+    lengths = [25, 50, 75, 100, 125]
+    # w_c(L) = 5 - 40/L at the three smaller sizes; the two larger ones lie 1 above that line
+    w_c = [5 - 40 / L + (1.0 if L > 75 else 0.0) for L in lengths]
+    base = peak_study(lengths, w_c)
+    scenario = peak_study([25, 50, 75], [5 - 40 / L for L in (25, 50, 75)], located=[True, True, True])
+    unlocated = peak_study([25, 50, 75], [2.0, 3.0, 4.0], located=[True, False, True])
+    assert shared_lengths({"base": base[0], "s": scenario[0]}) == [25.0, 50.0, 75.0]
+    assert shared_lengths({"base": base[0], "s": unlocated[0]}) == [25.0, 75.0]
+
+    every = critical_width_at_infinity(*base)
+    shared = critical_width_at_infinity(*base, lengths=[25.0, 50.0, 75.0])
+    assert every["lengths_used"] == lengths and shared["lengths_used"] == [25.0, 50.0, 75.0]
+    assert shared["w_c_inf"] == pytest.approx(5.0, abs=1e-9)  # exactly on its line
+    assert every["w_c_inf"] > 5.5  # the two off-line sizes pull the extrapolation up
+    assert shared["w_c_inf_lo"] < 5.0 < shared["w_c_inf_hi"]
+    # the same sizes give the same number, whichever study they come from
+    assert critical_width_at_infinity(*scenario)["w_c_inf"] == pytest.approx(shared["w_c_inf"], abs=1e-9)
+    assert not critical_width_at_infinity(*base, lengths=[25.0])["ok"]  # one size extrapolates nothing

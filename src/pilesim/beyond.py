@@ -14,7 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from .analysis import clogging, order
+from .analysis import clogging, order, statistics
 from .config import make_deposition, make_discharge, make_params
 from .io import read_bank, read_json, read_table, read_tables, read_yaml, write_csv, write_text
 
@@ -38,16 +38,29 @@ def stage_steps(cfg: dict) -> dict[str, float]:
     return {stage: params.at_dt_safety(safety).time_step() for stage, safety in zip(STAGES, safeties)}
 
 
-def scenario_table(studies: dict[str, dict]) -> pd.DataFrame:
+def shared_lengths(peaks: dict[str, pd.DataFrame]) -> list[float]:
+    """The sizes at which every study located w_c(L) (``peaks``: study -> its peak table)."""
+    located = [set(p.loc[p["ok"], "L"].astype(float)) for p in peaks.values()]
+    return sorted(set.intersection(*located)) if located else []
+
+
+def scenario_table(studies: dict[str, dict], confidence: float = statistics.CONFIDENCE) -> pd.DataFrame:
     """Per study and L: the size distribution, each stage's time step against the bound of the
-    lightest grain, N, w_c(L); and w_c(inf)."""
+    lightest grain, N, w_c(L); and w_c(inf), from all its sizes and from the sizes every study
+    shares (``w_c_inf_shared``: the scenarios may run fewer sizes than the base, and an
+    extrapolation from other sizes is not the same measurement)."""
+    peak_tables = {name: read_table(files["peaks"]) for name, files in studies.items()}
+    shared = shared_lengths(peak_tables)
     rows = []
     for name, files in studies.items():
+        at_shared = statistics.critical_width_at_infinity(
+            peak_tables[name], read_table(files["replicates"]), confidence, lengths=shared
+        )
         cfg = read_yaml(files["config"])
         params = make_params(cfg["params"])
         steps = stage_steps(cfg)
         bound = params.stability_bound()
-        peaks = read_table(files["peaks"]).set_index("L")
+        peaks = peak_tables[name].set_index("L")
         crit = read_json(files["critical"])
         banks = read_tables(files["banks"])
         for length, g in banks.groupby("L"):
@@ -72,6 +85,8 @@ def scenario_table(studies: dict[str, dict]) -> pd.DataFrame:
                     "w_c_inf": crit.get("w_c_inf", np.nan),
                     "w_c_inf_lo": crit.get("w_c_inf_lo", np.nan),
                     "w_c_inf_hi": crit.get("w_c_inf_hi", np.nan),
+                    "shared_lengths": " ".join(f"{length:g}" for length in shared),
+                    **{f"w_c_inf_shared{end}": at_shared.get(f"w_c_inf{end}", np.nan) for end in ("", "_lo", "_hi")},
                 }
             )
     return pd.DataFrame(rows)
@@ -144,18 +159,25 @@ def findings(scen: pd.DataFrame, piles: pd.DataFrame, forms: pd.DataFrame, arche
     lines += [
         "## Size dispersion and crystalline order",
         "",
-        "| study | w_c(∞) [95 %] | mean \\|ψ₆\\| of the bank piles | Δt / bound: rain, relaxation, discharge |",
+        "| study | w_c(∞) [95 %] | w_c(∞) from the shared sizes [95 %] | mean \\|ψ₆\\| of the bank piles "
+        "| Δt / bound: rain, relaxation, discharge |",
     ]
-    lines += ["|---|---|---|---|"]
+    lines += ["|---|---|---|---|---|"]
     for study, g in scen.groupby("study", sort=False):
         p = piles[piles["study"] == study]["psi6_mean"]
         r = g.iloc[0]
         lines.append(
             f"| {r['label']} | {r['w_c_inf']:.2f} [{r['w_c_inf_lo']:.2f}, {r['w_c_inf_hi']:.2f}] | "
+            f"{r['w_c_inf_shared']:.2f} [{r['w_c_inf_shared_lo']:.2f}, {r['w_c_inf_shared_hi']:.2f}] | "
             f"{p.mean():.3f} ± {p.std(ddof=1) / np.sqrt(max(len(p), 1)):.3f} ({len(p)} piles) | "
             + ", ".join(f"{r[f'dt_{stage}_over_bound']:.2f}" for stage in STAGES)
             + " |"
         )
+    sizes = scen["shared_lengths"].iloc[0] if len(scen) else ""
+    lines += [
+        "",
+        f"The shared sizes are the L at which every study located w_c(L): {sizes.replace(' ', ', ') or 'none'}.",
+    ]
     lines += ["", "## Finite or vanishing critical width", ""]
     lines += [
         "| study | L | quantity | verdict | Akaike weight of the finite form | finite w_c [95 %] |",
@@ -226,7 +248,7 @@ def write_all(
     from .plots import beyond as plots
 
     discharges = {name: read_tables(files["discharges"]) for name, files in studies.items()}  # read once
-    scen = scenario_table(studies)
+    scen = scenario_table(studies, confidence)
     piles, grains = order_table(studies)
     forms = clogging_table(discharges, replicates, confidence, seed)
     arches = arch_table(discharges)

@@ -419,27 +419,9 @@ def peaks(
 
 
 def critical_width(peak_table: str, replicates_table: str, confidence: float, out: str) -> None:
-    p = read_table(peak_table)
-    ok = p[p["ok"]]
-    result = {"ok": False, "lengths_used": ok["L"].tolist(), "confidence": confidence}
-    if len(ok) >= 2:
-        reps = read_table(replicates_table)
-        by_length = {float(L): reps[reps["L"] == L].sort_values("replicate")["w_c"].to_numpy() for L in ok["L"]}
-        fit, lo, hi = fits.extrapolate_critical_width(ok["L"], ok["w_c"], ok["w_c_se"], by_length, confidence)
-        result.update(
-            {
-                "ok": True,
-                "w_c_inf": fit.intercept,
-                "w_c_inf_lo": lo,
-                "w_c_inf_hi": hi,
-                "w_c_inf_se": fit.intercept_err,
-                "slope": fit.slope,
-                "slope_se": fit.slope_err,
-                "chi2_per_dof": fit.chi2_per_dof,
-                "dof": fit.dof,
-            }
-        )
-    write_json(result, out)
+    """results/statistics/critical_width.json: w_c(inf) from every located w_c(L)."""
+    estimate = statistics.critical_width_at_infinity(read_table(peak_table), read_table(replicates_table), confidence)
+    write_json(estimate, out)
 
 
 def summary(bank_tables: Sequence[str], peak_table: str, critical_json: str, out_csv: str, out_md: str) -> None:

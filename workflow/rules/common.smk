@@ -186,6 +186,7 @@ def study_files(study):
         "discharges": [f"{root}results/L{L}/discharges.parquet" for L in lengths],
         "peaks": f"{root}results/statistics/peaks.parquet",
         "critical": f"{root}results/statistics/critical_width.json",
+        "replicates": f"{root}results/statistics/critical_width_bootstrap.parquet",
         "heights": f"{root}results/statistics/heights.parquet",
     }
 

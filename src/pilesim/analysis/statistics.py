@@ -164,6 +164,40 @@ def critical_width_of(
     return table, sigma_reps, c
 
 
+def critical_width_at_infinity(
+    peaks: pd.DataFrame, replicates: pd.DataFrame, confidence: float = CONFIDENCE, lengths=None
+) -> dict:
+    """w_c(inf) from a study's peak table (one row per L, ``ok`` where w_c(L) was located) and its
+    bootstrap replicates (``L``, ``replicate``, ``w_c``): the line in 1/L through the located w_c(L),
+    with the percentile interval of the replicates' refits.  ``lengths`` restricts the fit to those
+    L (None: every located one), so that studies run at different sizes can be compared on the
+    sizes they share.  ``ok`` is False with fewer than two located sizes."""
+    from . import fits
+
+    ok = peaks[peaks["ok"]]
+    if lengths is not None:
+        ok = ok[ok["L"].isin([float(length) for length in lengths])]
+    result = {"ok": False, "lengths_used": ok["L"].tolist(), "confidence": confidence}
+    if len(ok) < 2:
+        return result
+    by_length = {float(L): replicates[replicates["L"] == L].sort_values("replicate")["w_c"].to_numpy() for L in ok["L"]}
+    fit, lo, hi = fits.extrapolate_critical_width(ok["L"], ok["w_c"], ok["w_c_se"], by_length, confidence)
+    result.update(
+        {
+            "ok": True,
+            "w_c_inf": fit.intercept,
+            "w_c_inf_lo": lo,
+            "w_c_inf_hi": hi,
+            "w_c_inf_se": fit.intercept_err,
+            "slope": fit.slope,
+            "slope_se": fit.slope_err,
+            "chi2_per_dof": fit.chi2_per_dof,
+            "dof": fit.dof,
+        }
+    )
+    return result
+
+
 def fit_weights(table: pd.DataFrame, weights: str | None = None) -> np.ndarray:
     """The errors of sigma_h/L that the peak fits of one L weight by (``table``: that L's rows of
     :func:`height_statistics`): ``"bootstrap"``, the bootstrap's (``sigma_se``); ``"delta"``, the
