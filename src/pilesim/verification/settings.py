@@ -44,7 +44,7 @@ class VerificationSettings:
     dt_stage_safeties: tuple[float, ...] = (0.04, 0.08, 0.12, 0.16, 0.24, 0.32)
     rain_stop_windows: tuple[int, ...] = (10, 7, 5)
     pile_count_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
-    pile_count_piles: tuple[int, ...] = (16, 8, 4)
+    pile_count_piles: tuple[int, ...] = (32, 16, 8)
     refine_lengths: tuple[float, ...] = (50.0, 75.0)
     refine_piles: tuple[int, ...] = (32, 16)
     scatter_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
