@@ -26,9 +26,10 @@ figures:
   fig2: {widths: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}
 
 # Beyond the paper (snakemake --cores 2 beyond; the default target does not run them):
-# the paper's size dispersion is the study above (d in [0.95, 1.05]); these two widen it,
-# at the same mean diameter, with half its piles, at the three smaller sizes (their Figs 1 and 2
-# at L = 75 even under a configuration that draws the study's at another size).
+# the paper's size dispersion is the study above (d in [0.95, 1.05]); the first two widen it,
+# at the same mean diameter, the third clips the tensile normal force; each with half its piles,
+# at the three smaller sizes (their Figs 1 and 2 at L = 75 even under a configuration that
+# draws the study's at another size).
 scenarios:
   dispersion_20:
     params: {diameter_min: 0.8, diameter_max: 1.2}
@@ -38,6 +39,13 @@ scenarios:
     figures: {fig1: {length: 75}, fig2: {length: 75}}
   dispersion_40:
     params: {diameter_min: 0.6, diameter_max: 1.4}
+    lengths: [25, 50, 75]
+    piles: {25: 32, 50: 16, 75: 16}
+    chunk_size: {25: 32, 50: 16, 75: 8}
+    figures: {fig1: {length: 75}, fig2: {length: 75}}
+  # the open choice that moves N most (results/verification/pile_count.md): does w_c move too?
+  clipped:
+    params: {clip_tensile: true}
     lengths: [25, 50, 75]
     piles: {25: 32, 50: 16, 75: 16}
     chunk_size: {25: 32, 50: 16, 75: 8}
