@@ -157,7 +157,7 @@ def findings(scen: pd.DataFrame, piles: pd.DataFrame, forms: pd.DataFrame, arche
     """The answers, in words, from the tables (results/beyond/findings.md)."""
     lines = ["# Beyond the paper: findings of this model at this sample size", ""]
     lines += [
-        "## Size dispersion and crystalline order",
+        "## w_c(∞) and crystalline order of each study",
         "",
         "| study | w_c(∞) [95 %] | w_c(∞) from the shared sizes [95 %] | mean \\|ψ₆\\| of the bank piles "
         "| Δt / bound: rain, relaxation, discharge |",
