@@ -337,15 +337,6 @@ def weighted_line(x, y, y_err) -> LinearFit:
     )
 
 
-def extrapolated_replicates(lengths, wc_err, wc_replicates: dict) -> np.ndarray:
-    """w_c(inf) of every bootstrap replicate that has a w_c at each of ``lengths``, each refitted
-    with the sample's errors ``wc_err`` (``wc_replicates``: L -> that L's replicate w_c)."""
-    lengths = np.asarray(lengths, float)
-    reps = np.column_stack([wc_replicates[float(length)] for length in lengths])
-    keep = np.all(np.isfinite(reps), axis=1)
-    return np.array([weighted_line(1.0 / lengths, r, wc_err).intercept for r in reps[keep]])
-
-
 def extrapolate_critical_width(lengths, wc, wc_err, wc_replicates: dict | None = None, confidence: float = 0.95):
     """w_c(inf) from w_c(L) = w_c(inf) + a / L.  With bootstrap replicates of
     each w_c(L), the interval is the percentile interval of the refitted
@@ -355,7 +346,9 @@ def extrapolate_critical_width(lengths, wc, wc_err, wc_replicates: dict | None =
     alpha = 0.5 * (1 - confidence)
     lo = hi = np.nan
     if wc_replicates:
-        inter = extrapolated_replicates(lengths, wc_err, wc_replicates)
+        reps = np.column_stack([wc_replicates[float(length)] for length in lengths])
+        keep = np.all(np.isfinite(reps), axis=1)
+        inter = [weighted_line(1.0 / lengths, r, wc_err).intercept for r in reps[keep]]
         if len(inter) >= 20:
             lo, hi = np.quantile(inter, [alpha, 1 - alpha])
     if not np.isfinite(lo):
