@@ -62,7 +62,10 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
             if r2 >= rsum * rsum:
                 spring[i, s] = 0.0  # contact closed: its spring is forgotten
                 continue
+            # 1/r as r * (1/r^2): the square root and the division run side by side instead of
+            # one after the other, which shortens the contact's chain (docs/performance.md)
             r = math.sqrt(r2)
+            inv_r2 = 1.0 / r2
             overlap = rsum - r
             scale = max(di, dj)
             # rare: only a new maximum is tested against the limit (peak never exceeds it), and
@@ -74,7 +77,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                     info_f[FloatInfo.BAD_OVERLAP] = overlap
                     return Status.OVERLAP
                 peak = overlap / scale
-            inv_r = 1.0 / r
+            inv_r = r * inv_r2
             nx = dx * inv_r
             ny = dy * inv_r
             dvx = vxi - vx[j]
@@ -128,6 +131,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                         info_f[FloatInfo.BAD_OVERLAP] = reach - abs(yi)
                         return Status.OVERLAP
                     r = math.sqrt(r2)
+                    inv_r2 = 1.0 / r2  # 1/r = r/r^2, as for a pair
                     overlap = reach - r
                     if overlap > peak * di:
                         if overlap > max_overlap * di:
@@ -136,7 +140,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                             info_f[FloatInfo.BAD_OVERLAP] = overlap
                             return Status.OVERLAP
                         peak = overlap / di
-                    inv_r = 1.0 / r
+                    inv_r = r * inv_r2
                     nx = dx * inv_r
                     ny = yi * inv_r
                     fn = normal_force(overlap, vxi * nx + vyi * ny, kn, gamma_floor, clip_tensile)
