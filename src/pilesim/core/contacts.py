@@ -4,7 +4,20 @@ Scalar in, scalar out: these helpers are inlined into the force loops, so they
 take no arrays (no reference counting in the hot loop).
 """
 
+import math
+
 from numba import njit
+
+
+@njit(inline="always")
+def distance_and_inverse(r2):
+    """(r, 1/r) from the squared distance r2 > 0, with 1/r as r * (1/r2).
+
+    The square root and the division then run side by side instead of one after the other,
+    which shortens a contact's chain (docs/performance.md); 1/r is rounded twice.
+    """
+    r = math.sqrt(r2)
+    return r, r * (1.0 / r2)
 
 
 @njit(inline="always")

@@ -6,7 +6,7 @@ import math
 from numba import njit
 
 from .compile import KERNEL
-from .contacts import normal_force, tangential_spring
+from .contacts import distance_and_inverse, normal_force, tangential_spring
 from .floor import FLOOR_WINDOW, site_offset, touched_range
 from .state import FloatInfo, IntInfo, Status
 
@@ -62,10 +62,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
             if r2 >= rsum * rsum:
                 spring[i, s] = 0.0  # contact closed: its spring is forgotten
                 continue
-            # 1/r as r * (1/r^2): the square root and the division run side by side instead of
-            # one after the other, which shortens the contact's chain (docs/performance.md)
-            r = math.sqrt(r2)
-            inv_r2 = 1.0 / r2
+            r, inv_r = distance_and_inverse(r2)
             overlap = rsum - r
             scale = max(di, dj)
             # rare: only a new maximum is tested against the limit (peak never exceeds it), and
@@ -77,7 +74,6 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                     info_f[FloatInfo.BAD_OVERLAP] = overlap
                     return Status.OVERLAP
                 peak = overlap / scale
-            inv_r = r * inv_r2
             nx = dx * inv_r
             ny = dy * inv_r
             dvx = vxi - vx[j]
@@ -130,8 +126,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                         info_i[IntInfo.BAD_J] = -1
                         info_f[FloatInfo.BAD_OVERLAP] = reach - abs(yi)
                         return Status.OVERLAP
-                    r = math.sqrt(r2)
-                    inv_r2 = 1.0 / r2  # 1/r = r/r^2, as for a pair
+                    r, inv_r = distance_and_inverse(r2)
                     overlap = reach - r
                     if overlap > peak * di:
                         if overlap > max_overlap * di:
@@ -140,7 +135,6 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                             info_f[FloatInfo.BAD_OVERLAP] = overlap
                             return Status.OVERLAP
                         peak = overlap / di
-                    inv_r = r * inv_r2
                     nx = dx * inv_r
                     ny = yi * inv_r
                     fn = normal_force(overlap, vxi * nx + vyi * ny, kn, gamma_floor, clip_tensile)
