@@ -22,6 +22,12 @@ properties:
     properties:
       bootstrap: {type: integer, minimum: 0, description: "replicates of the finite-or-vanishing fits"}
       style: {type: object, description: "matplotlib rcParams of figures/beyond/"}
+  numerics:
+    description: >
+      how the kernels are compiled (pilesim.core.compile): portable (default) gives the same bits on
+      every CPU; fast compiles for the host with fused multiply-adds, faster, and its piles are other
+      samples of the same study on every other kind of CPU
+    enum: [portable, fast]
   lengths:
     description: floor lengths L (in mean diameters)
     type: array

@@ -13,8 +13,8 @@ def rng():
     return np.random.default_rng(12345)
 
 
-def snakemake(workdir, *args, check=True):
-    proc = subprocess.run(["snakemake", *args], cwd=workdir, capture_output=True, text=True, timeout=900)
+def snakemake(workdir, *args, check=True, env=None):
+    proc = subprocess.run(["snakemake", *args], cwd=workdir, capture_output=True, text=True, timeout=900, env=env)
     if check and proc.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
     return proc

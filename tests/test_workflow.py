@@ -1,6 +1,7 @@
 """The Snakemake workflow on config/test.yaml: a full run, the partial-rerun rules
 (judged by dry-run job lists), validation before any job, lint and format."""
 
+import os
 import re
 import shutil
 import subprocess
@@ -318,10 +319,19 @@ def test_cost_model_reads_a_width_of_one_length_in_the_light_of_the_others():
     assert wall(20.0, 0.5) == pytest.approx(wall(20.0, 1.0)) and wall(20.0, 9.0) == pytest.approx(wall(20.0, 3.0))
 
 
-def test_two_clean_copies_give_byte_identical_results_and_figures(project, tmp_path_factory):
-    # wall times live in benchmarks/timing/, never in results/: every result file is the same bytes
+def test_two_clean_copies_give_byte_identical_results_and_figures_whatever_the_cpu_target(project, tmp_path_factory):
+    # wall times live in benchmarks/timing/, never in results/: every result file is the same bytes.
+    # The twin's kernels are compiled for this host's CPU by name, the project's for LLVM's generic
+    # one (the portable default): both without contraction, so the bits must not depend on it.
+    import llvmlite.binding as ll
+
+    host = ll.get_host_cpu_name()
+    assert host != "generic"
     twin = copy_workflow(tmp_path_factory.mktemp("twin"))
-    snakemake(twin, "--cores", "2", "--configfile", "config/test.yaml")
+    env = {**os.environ, "NUMBA_CPU_NAME": host}
+    env.pop("PILESIM_NUMERICS", None)
+    snakemake(twin, "--cores", "2", "--configfile", "config/test.yaml", env=env)
+    assert "compiled for " + host in (twin / "logs" / "deposit_compile_kernels.log").read_text()
     files = sorted(p.relative_to(twin) for d in ("results", "figures") for p in (twin / d).rglob("*") if p.is_file())
     assert len(files) > 40
     different = [str(f) for f in files if (twin / f).read_bytes() != (project / f).read_bytes()]

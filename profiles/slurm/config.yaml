@@ -4,6 +4,11 @@
 # default or you must charge another account.  The cheap rules (tables, statistics,
 # figures, report) are localrules in the Snakefile: they run on the submitting node.
 executor: slurm
+# The kernels' numerics (config key `numerics`, docs/model.md): portable, the same bits on every node
+# whatever its CPU, so a cluster run's files equal a laptop's. `fast` (the host's CPU, fused
+# multiply-adds) would make each node's piles depend on its CPU model.
+config:
+  - numerics=portable
 jobs: 200                    # cluster jobs in flight at once
 # On a cluster --cores does not limit the jobs in flight (jobs: does); Snakemake uses it to size a
 # group job. The plugin runs a group's chunks one after another (--jobs 1 inside the job), so a group

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import hashlib
 import json
 import os
 import platform
@@ -26,6 +27,7 @@ import time
 import numpy as np
 from numba import njit
 
+from .core.compile import compile_target
 from .core.forces import compute_forces
 from .core.neighbours import build_verlet_list
 from .io import fixture_path, read_pile, write_bank
@@ -39,6 +41,14 @@ SCENE_SKIN = 0.3
 
 def standard_scene(pile: Pile, params: Params, hole_width: float = 5.0):
     return restore(pile, params, Floor(pile.length, hole_width), name="bench L=75 w=5")
+
+
+def state_digest(sim) -> str:
+    """SHA-256 of a state's grains (ids, positions, velocities, spins, forces, torques), to compare bits."""
+    h = hashlib.sha256()
+    for a in (sim.ids, sim.positions, sim.velocities, sim.spins, sim.forces, sim.torques):
+        h.update(np.ascontiguousarray(a).tobytes())
+    return h.hexdigest()
 
 
 def timed_run(pile: Pile, params: Params, steps: int, chunk: int = 1000) -> dict:
@@ -59,6 +69,7 @@ def timed_run(pile: Pile, params: Params, steps: int, chunk: int = 1000) -> dict
         "rebuilds": sim.rebuilds,
         "final_grains": sim.n,
         "left_through_hole": sim.left_through_hole,
+        "final_state_sha256": state_digest(sim),
     }
 
 
@@ -485,6 +496,7 @@ def main(argv: list[str] | None = None) -> int:
         "final_grains": runs[0]["final_grains"],
         "left_through_hole": runs[0]["left_through_hole"],
         "rebuilds": runs[0]["rebuilds"],
+        "final_state_sha256": runs[0]["final_state_sha256"],
         "wall_s": wall,
         "wall_s_runs": walls,
         "compile_s": compile_s,
@@ -493,6 +505,7 @@ def main(argv: list[str] | None = None) -> int:
         "machine": platform.machine(),
         "cpu": cpu_model(),
         "cpus": os.cpu_count(),
+        **compile_target(),
     }
     if not args.no_split:
         out["split"] = time_split(pile, params, args.steps, wall)

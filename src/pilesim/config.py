@@ -19,6 +19,7 @@ from typing import Any
 
 from .analysis import fits, statistics
 from .analysis.refinement import check_refinement, width_grid
+from .core.compile import MODES
 from .deposition import DepositionProtocol
 from .discharge import DischargeProtocol
 from .params import Params
@@ -221,6 +222,7 @@ def resolve(config: dict[str, Any]) -> dict[str, Any]:
     """The whole configuration with every default filled in from its one source."""
     out = {k: config[k] for k in ("lengths", "widths", "piles", "chunk_size", "seed")}
     out["widths"] = {**config["widths"], "refine": config["widths"].get("refine")}  # None: the coarse grid only
+    out["numerics"] = numerics(config.get("numerics"))
     out["params"] = _named("params", make_params, config.get("params"))
     out["deposition"] = _named("deposition", make_deposition, config.get("deposition"))
     out["discharge"] = _named("discharge", make_discharge, config.get("discharge"))
@@ -233,6 +235,16 @@ def resolve(config: dict[str, Any]) -> dict[str, Any]:
         name: _named(f"figures.{name}", _settings, cls, figures.get(name)) for name, cls in FIGURES.items()
     }
     return _plain(out)
+
+
+def numerics(value: str | None) -> str:
+    """The kernels' numerics (``pilesim.core.compile``): ``portable`` (default, the same bits on
+    every CPU) or ``fast`` (the host's CPU with fused multiply-adds: the bits depend on the CPU)."""
+    if value is None:
+        return MODES[0]
+    if value not in MODES:
+        raise ValueError(f"config key 'numerics': expected one of {', '.join(MODES)}, got {value!r}")
+    return value
 
 
 def _merged(base: dict, changes: dict) -> dict:
@@ -259,6 +271,11 @@ def scenario_config(config: dict[str, Any], name: str) -> dict[str, Any]:
     key by key, and no scenarios of its own."""
     # one spelling of every key on both sides ({25: 32} must replace the resolved {'25': 48})
     changes = _plain((config.get("scenarios") or {})[name] or {})
+    if "numerics" in changes and changes["numerics"] != config.get("numerics", MODES[0]):
+        raise ValueError(
+            f"config key 'scenarios.{name}.numerics': the numerics are the whole run's (one compile for every job); "
+            "set the top-level 'numerics' instead"
+        )
     merged = _merged(_plain({k: v for k, v in config.items() if k != "scenarios"}), changes)
     merged["scenarios"] = {}
     return merged

@@ -56,12 +56,16 @@ def setup_logging(path: str | None) -> None:
 def compile_kernels(out: str) -> None:
     """Compile (or load) every kernel once, before jobs fan out, so they do not race on the cache."""
     from .core import kernel_hash
+    from .core.compile import compile_target
 
     t0 = time.perf_counter()
     pile = deposit(3.0, seed=0, protocol=make_deposition({"min_layers": 2, "max_layers": 3}))
     discharge(pile, 1.0)
     log.info("kernels %s compiled or loaded in %.1f s", kernel_hash(), time.perf_counter() - t0)
-    write_json({"kernel_hash": kernel_hash()}, out)
+    target = compile_target()
+    log.info("numerics %(numerics)s: compiled for %(cpu_target)s, contraction %(contract)s", target)
+    # the mode, not the CPU name: NUMBA_CPU_NAME may name another target of the same bits
+    write_json({"kernel_hash": kernel_hash(), "numerics": target["numerics"]}, out)
 
 
 def deposit_chunk(

@@ -1,6 +1,8 @@
 # Configuration helpers shared by the rules: the resolved configuration (every
 # default from its one source, pilesim.config), one spelling per width and
 # length, the chunk lists, and the wildcard constraints.
+import os
+
 from pilesim.core import kernel_hash
 from pilesim.io import read_json
 from pilesim.config import (
@@ -19,6 +21,9 @@ from pilesim.config import (
 # resolved whole (every default filled in), which is also what reports show
 RESOLVED = check_config(config)
 config.update(RESOLVED)
+# read by pilesim.core.compile in every job, which inherits this process's environment
+NUMERICS = RESOLVED["numerics"]
+os.environ["PILESIM_NUMERICS"] = NUMERICS
 
 LENGTHS = [format_length(length) for length in RESOLVED["lengths"]]
 WIDTHS = [format_width(w) for w in width_grid(RESOLVED["widths"])]  # the coarse grid

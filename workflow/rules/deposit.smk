@@ -11,6 +11,7 @@ rule deposit_compile_kernels:
     params:
         # an edit to any kernel changes the hash: the physics downstream reruns
         kernel_hash=KERNEL_HASH,
+        numerics=NUMERICS,
     script:
         "../scripts/compile_kernels.py"
 

@@ -11,12 +11,13 @@ One concept per module:
 * :mod:`forces`     -- all contact forces of one step
 * :mod:`integrate`  -- velocity Verlet time loop, removal and compaction
 * :mod:`figures`    -- the figures of merit of a state (largest force, kinetic energy, mass)
-* :mod:`compile`    -- the compile options the time-stepping kernels share (fused multiply-adds)
+* :mod:`compile`    -- the compile options the time-stepping kernels share (portable or fast numerics)
 
 Numba's ``cache=True`` keys a cached function on its own file only, so an edit
 to an inlined helper in another module would leave a stale kernel.  The cache
 therefore lives in a directory named by a hash of every kernel source (and the
-Numba version): any edit compiles afresh.  ``NUMBA_CACHE_DIR`` overrides it.
+Numba version) and by the numerics mode, whose compile flags Numba's cache index
+does not hold: any edit compiles afresh.  ``NUMBA_CACHE_DIR`` overrides it.
 """
 
 import hashlib
@@ -25,6 +26,8 @@ from pathlib import Path
 
 import numba
 from numba.core import config as _numba_config
+
+from .compile import NUMERICS
 
 
 def kernel_hash() -> str:
@@ -37,4 +40,4 @@ def kernel_hash() -> str:
 
 if not os.environ.get("NUMBA_CACHE_DIR"):
     _base = Path(os.environ.get("PILESIM_CACHE_DIR", Path.home() / ".cache" / "pilesim"))
-    _numba_config.CACHE_DIR = str(_base / f"numba-{kernel_hash()}")
+    _numba_config.CACHE_DIR = str(_base / f"numba-{kernel_hash()}-{NUMERICS}")

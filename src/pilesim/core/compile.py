@@ -1,14 +1,72 @@
 """How the time-stepping kernels are compiled: the flags they share, in one place.
 
-``fastmath={"contract"}`` lets LLVM fuse a multiplication and the addition it feeds into one
-fused multiply-add, rounded once instead of twice, as C compilers do by default where the CPU
-has the instruction.  It is the only fast-math flag the engine takes: NaN and infinity keep
-their IEEE meaning (the non-finite checks rely on it), no sum is reassociated, and no division
-or square root is replaced by an approximation.  A state still follows from its inputs bit for
-bit on a given machine; a CPU without FMA (older than x86-64-v3) rounds differently.  What it
-saves and what it moves is measured in docs/performance.md ("Fused multiply-adds"), and
-:mod:`pilesim.verification.study_comparison` compares two studies run either way.
+Two modes, chosen by the environment variable ``PILESIM_NUMERICS`` before the first import
+of :mod:`pilesim` (the workflow sets it from the configuration key ``numerics``):
+
+``portable`` (the default)
+    The kernels are compiled for LLVM's baseline CPU of the architecture (``generic``: SSE2 on
+    x86-64, plain NEON on AArch64) and without contraction, so every floating-point operation is
+    the IEEE one the source writes, rounded once, in the order it writes.  The only functions the
+    kernels call are ``sqrt`` and ``floor``, both exact in IEEE arithmetic, and the random streams
+    are NumPy's PCG64 (:func:`pilesim.deposition.pile_rng`), the same bits on every platform.  A
+    state therefore follows from its inputs bit for bit on any CPU that LLVM targets.
+    ``NUMBA_CPU_NAME`` still overrides the target (the tests compile for the host's name too and
+    compare the bits).
+
+``fast``
+    The host's CPU, and ``fastmath={"contract"}``: LLVM fuses a multiplication and the addition it
+    feeds into one fused multiply-add where the CPU has it (x86-64-v3 and newer, every AArch64).
+    Some 6 % faster (docs/performance.md), and the bits then depend on the CPU: a pile is another
+    sample of the same study.  The mode is recorded in ``results/config_used.yaml``.
+
+No other fast-math flag is ever taken: NaN and infinity keep their IEEE meaning (the non-finite
+checks rely on it), no sum is reassociated, and no division or square root is approximated.
 """
 
+import os
+
+from numba.core import config as _numba_config
+
+#: the admissible values of ``PILESIM_NUMERICS``
+MODES = ("portable", "fast")
+#: the LLVM CPU the portable mode compiles for
+PORTABLE_CPU = "generic"
+
+
+def numerics_mode() -> str:
+    """The mode named by ``PILESIM_NUMERICS`` (``portable`` when unset)."""
+    mode = os.environ.get("PILESIM_NUMERICS", "portable").strip() or "portable"
+    if mode not in MODES:
+        raise ValueError(f"PILESIM_NUMERICS={mode!r}: expected one of {', '.join(MODES)}")
+    return mode
+
+
+NUMERICS = numerics_mode()
+
+if NUMERICS == "portable" and not os.environ.get("NUMBA_CPU_NAME"):
+    # read by Numba's CPU codegen when it first compiles, so this must precede any kernel
+    _numba_config.CPU_NAME = PORTABLE_CPU
+    _numba_config.CPU_FEATURES = ""
+
+
+def compile_target() -> dict:
+    """What the kernels are compiled for: the mode, the CPU name and features LLVM is given."""
+    import llvmlite.binding as ll
+
+    cpu = _numba_config.CPU_NAME or ll.get_host_cpu_name()
+    features = _numba_config.CPU_FEATURES
+    return {
+        "numerics": NUMERICS,
+        "cpu_target": cpu,
+        "cpu_features": "host" if features is None else (features or "baseline"),
+        "contract": NUMERICS == "fast",
+    }
+
+
 #: options of every kernel that advances a state (forces, neighbour list, time loop)
-KERNEL = {"cache": True, "boundscheck": False, "error_model": "numpy", "fastmath": {"contract"}}
+KERNEL = {
+    "cache": True,
+    "boundscheck": False,
+    "error_model": "numpy",
+    "fastmath": {"contract"} if NUMERICS == "fast" else False,
+}
