@@ -52,3 +52,16 @@ def test_a_bad_numerics_mode_is_refused_in_one_line():
     proc = subprocess.run([sys.executable, "-c", "import pilesim"], capture_output=True, text=True, env=env)
     assert proc.returncode != 0
     assert "PILESIM_NUMERICS='fastest'" in proc.stderr
+
+
+def test_the_portable_mode_pins_numpy_and_openblas_in_every_job():
+    """A job's NumPy runs its baseline SIMD loops whatever the CPU has (the pins the workflow sets)."""
+    from pilesim.core.compile import LIBRARY_PINS, pin_libraries
+
+    env = {k: v for k, v in os.environ.items() if k not in (*LIBRARY_PINS, "PILESIM_NUMERICS")}
+    assert pin_libraries(env) == LIBRARY_PINS
+    probe = "from numpy._core._multiarray_umath import __cpu_features__ as f; print(f['X86_V3'], f['AVX2'])"
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, env=env, check=True)
+    assert out.stdout.split()[0] == "False"  # dispatch held below x86-64-v3 (AVX2 itself still reported)
+    mine = dict(env, OPENBLAS_NUM_THREADS="2")
+    assert pin_libraries(mine)["OPENBLAS_NUM_THREADS"] == "2"  # a value the user set stays

@@ -4,6 +4,7 @@
 import os
 
 from pilesim.core import kernel_hash
+from pilesim.core.compile import pin_libraries
 from pilesim.io import read_json
 from pilesim.config import (
     check_config,
@@ -24,6 +25,8 @@ config.update(RESOLVED)
 # read by pilesim.core.compile in every job, which inherits this process's environment
 NUMERICS = RESOLVED["numerics"]
 os.environ["PILESIM_NUMERICS"] = NUMERICS
+# NumPy's and OpenBLAS's run-time code choice held fixed in every job (portable mode)
+LIBRARY_PINS = pin_libraries(os.environ)
 
 LENGTHS = [format_length(length) for length in RESOLVED["lengths"]]
 WIDTHS = [format_width(w) for w in width_grid(RESOLVED["widths"])]  # the coarse grid

@@ -16,11 +16,19 @@ of :mod:`pilesim` (the workflow sets it from the configuration key ``numerics``)
 ``fast``
     The host's CPU, and ``fastmath={"contract"}``: LLVM fuses a multiplication and the addition it
     feeds into one fused multiply-add where the CPU has it (x86-64-v3 and newer, every AArch64).
-    Some 6 % faster (docs/performance.md), and the bits then depend on the CPU: a pile is another
+    Faster (docs/performance.md#numerics), and the bits then depend on the CPU: a pile is another
     sample of the same study.  The mode is recorded in ``results/config_used.yaml``.
 
 No other fast-math flag is ever taken: NaN and infinity keep their IEEE meaning (the non-finite
 checks rely on it), no sum is reassociated, and no division or square root is approximated.
+
+Outside the kernels, the analysis calls NumPy and SciPy, which choose their own code at run time:
+NumPy's SIMD loops by the CPU's features (its float64 ``exp`` and ``log`` differ in the last bit
+with AVX-512) and OpenBLAS its kernels by the CPU's name, with a thread count that changes the order
+of a sum.  In the portable mode the workflow pins both for every job (:data:`LIBRARY_PINS`): NumPy's
+x86-64-v2 baseline, OpenBLAS's Nehalem kernels, one thread.  What is still not pinned: the C
+library's ``exp``/``log``/``pow`` behind NumPy's baseline loops and SciPy's fits (glibc chooses an
+FMA variant at run time), and any platform other than x86-64 for the two pins above.
 """
 
 import os
@@ -47,6 +55,26 @@ if NUMERICS == "portable" and not os.environ.get("NUMBA_CPU_NAME"):
     # read by Numba's CPU codegen when it first compiles, so this must precede any kernel
     _numba_config.CPU_NAME = PORTABLE_CPU
     _numba_config.CPU_FEATURES = ""
+
+
+#: environment of every job in the portable mode: NumPy's SIMD dispatch held at its x86-64-v2
+#: baseline, OpenBLAS held to one kernel family and one thread (names another platform does not
+#: know are ignored by both libraries)
+LIBRARY_PINS = {
+    "NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4 AVX512_ICL AVX512_SPR",
+    "OPENBLAS_CORETYPE": "Nehalem",
+    "OPENBLAS_NUM_THREADS": "1",
+}
+
+
+def pin_libraries(environ: dict) -> dict:
+    """Set :data:`LIBRARY_PINS` in ``environ`` (a job's environment) in the portable mode, leaving
+    any value the user set; the pins in force."""
+    if NUMERICS != "portable":
+        return {}
+    for name, value in LIBRARY_PINS.items():
+        environ.setdefault(name, value)
+    return {name: environ[name] for name in LIBRARY_PINS}
 
 
 def compile_target() -> dict:
