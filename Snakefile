@@ -35,36 +35,6 @@ include: "workflow/rules/scenarios.smk"
 include: "workflow/rules/beyond.smk"
 
 
-# Cheap rules run where Snakemake runs, never as cluster jobs: the targets, the
-# tables gathered from the chunks, the statistics, the figures and the report.
-localrules:
-    all,
-    deposit_bank_table,
-    discharge_table,
-    discharge_refine_widths,
-    statistics_cdf,
-    statistics_heights,
-    statistics_regimes,
-    statistics_peaks,
-    statistics_critical_width,
-    statistics_summary,
-    comparison_paper,
-    figures_fig1,
-    figures_fig1_forces,
-    figures_fig2,
-    figures_collapse_probability,
-    figures_fig3,
-    figures_fig4,
-    figures_fig5,
-    report_config,
-    verification_figures,
-    verification_refinement,
-    verification_dt_defaults,
-    verification,
-    beyond_analysis,
-    beyond,
-
-
 rule all:
     default_target: True
     input:
@@ -73,3 +43,4 @@ rule all:
         "results/summary.csv",
         "results/summary.md",
         "results/config_used.yaml",
+    localrule: True

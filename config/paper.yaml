@@ -14,7 +14,7 @@ piles: {25: 10000, 50: 10000, 75: 5000, 100: 5000, 125: 1000}
 # Piles per job, per L, from `python -m pilesim.cost --configfile config/paper.yaml --cores 256`
 # (suggested_chunking): each job carries about the same work, so the cluster job that discharges one
 # bank chunk at the 13 coarse widths (profiles/slurm) is about as long at L = 125 as at L = 25 (some
-# 5-9 min). With 1000 / 125 / 50 / 25 / 10 (up to the twentieth landing) the wall on 256 cores was the
+# 5-9 min). With 1000 / 125 / 50 / 25 / 10 (before b2b2b84) the wall on 256 cores was the
 # same for 50 % more jobs (7 841 against 5 169). Chunking enters no result.
 chunk_size: {25: 1250, 50: 250, 75: 50, 100: 40, 125: 20}
 seed: 2010

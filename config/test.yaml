@@ -17,7 +17,7 @@ verification:
   kt_over_kn: [1.0]
   leaves_out_steps: 2000
   free_fall_length: 10
-  seeds: 2
+  seeds: 4
   stop_rule_lengths: [10]
   stop_rule_piles: 1
   stop_rule_margins: [3.0]

@@ -60,7 +60,7 @@ def table():
     d = synthetic_discharges()
     heights, reps = statistics.height_statistics(d, replicates=200, seed=1)
     sigma = statistics.replicate_table(heights, reps)
-    banks = pd.DataFrame({"L": [25.0] * 4 + [50.0] * 4, "N": [30, 32, 30, 32, 400, 410, 400, 410]})
+    banks = pd.DataFrame({"L": [25.0] * 6 + [50.0] * 6, "N": [29, 31] * 3 + [400, 410] * 3})
     boundaries = pd.DataFrame(
         [
             {"L": 75.0, "piles": 100, "split": 50.0, "grid_step": 0.2, "w1": 2.9, "w1_lo": 2.9, "w1_hi": 2.9}
@@ -90,10 +90,10 @@ def row(table, start, length=None):
 
 def test_grains_per_pile_verdicts(table):
     n25 = row(table, "N", 25.0)
-    # mean 31 = the paper's; se 0.577 ours, 0.1 the paper's (10 / sqrt(10 000))
-    assert n25["ours"] == 31.0 and n25["z"] == pytest.approx(0.0) and n25["verdict"] == cmp.AGREES
+    # mean 30 = the paper's (3 +- 1) x 10; se 0.447 pilesim's, 0.1 the paper's (10 / sqrt(10 000))
+    assert n25["pilesim"] == 30.0 and n25["z"] == pytest.approx(0.0) and n25["verdict"] == cmp.AGREES
     n50 = row(table, "N", 50.0)
-    se = np.std([400, 410, 400, 410], ddof=1) / 2
+    se = np.std([400, 410] * 3, ddof=1) / math.sqrt(6)
     assert n50["z"] == pytest.approx((405 - 190) / math.hypot(se, 30 / 100)) and n50["verdict"] == cmp.DIFFERS
     for length in (75.0, 100.0, 125.0):
         assert row(table, "N", length)["verdict"] == cmp.NOT_RUN
@@ -101,8 +101,8 @@ def test_grains_per_pile_verdicts(table):
 
 def test_regime_boundaries_and_the_extrapolation(table):
     w1 = row(table, "w1")
-    assert w1["ours"] == 2.9 and w1["z"] == pytest.approx(0.0) and w1["verdict"] == cmp.AGREES
-    assert w1["ours_lo"] == pytest.approx(2.8) and w1["ours_hi"] == pytest.approx(3.0)  # +- our half step
+    assert w1["pilesim"] == 2.9 and w1["z"] == pytest.approx(0.0) and w1["verdict"] == cmp.AGREES
+    assert w1["pilesim_lo"] == pytest.approx(2.8) and w1["pilesim_hi"] == pytest.approx(3.0)  # +- the grid's half step
     assert row(table, "w2")["verdict"] == cmp.NOT_RUN  # never reached on the widths run
     wc = row(table, "w_c(inf)")
     assert wc["z"] == pytest.approx(0.1 / math.hypot(0.2 / 1.959964, 0.1), rel=1e-4) and wc["verdict"] == cmp.AGREES
@@ -111,11 +111,11 @@ def test_regime_boundaries_and_the_extrapolation(table):
 
 def test_the_qualitative_statements_are_measured(table):
     steepens = row(table, "d(drop width")
-    assert steepens["ours"] < 0 and steepens["ours_hi"] < 0 and steepens["verdict"] == cmp.AGREES
+    assert steepens["pilesim"] < 0 and steepens["pilesim_hi"] < 0 and steepens["verdict"] == cmp.AGREES
     moves = row(table, "d(w at the sigma_h maximum)")
-    assert moves["ours"] > 0 and moves["verdict"] == cmp.AGREES
+    assert moves["pilesim"] > 0 and moves["verdict"] == cmp.AGREES
     grows = row(table, "d w_c")
-    assert grows["ours"] == -60.0 and grows["verdict"] == cmp.AGREES
+    assert grows["pilesim"] == -60.0 and grows["verdict"] == cmp.AGREES
 
 
 def test_a_trend_against_the_paper_differs_and_a_flat_one_is_inconclusive():
@@ -124,6 +124,99 @@ def test_a_trend_against_the_paper_differs_and_a_flat_one_is_inconclusive():
     assert cmp._trend_row(entry, "q", -1.0, rng.normal(-1, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.DIFFERS
     assert cmp._trend_row(entry, "q", 0.0, rng.normal(0, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.INCONCLUSIVE
     assert cmp._trend_row(entry, "q", 1.0, rng.normal(1, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.AGREES
+
+
+def test_too_few_piles_are_not_judged_and_five_are():
+    for n, verdict in ((1, cmp.NOT_JUDGED), (2, cmp.NOT_JUDGED), (4, cmp.NOT_JUDGED), (5, cmp.AGREES)):
+        banks = pd.DataFrame({"L": [25.0] * n, "N": [30.0 + (-1) ** k for k in range(n)]})
+        r = row(pd.DataFrame(cmp.grains_rows(PAPER, banks, 0.95)), "N", 25.0)
+        assert r["verdict"] == verdict and r["samples"] == n
+        if verdict == cmp.NOT_JUDGED:
+            assert np.isnan(r["z"])  # shown without a z: there is no error to divide by
+
+
+@pytest.mark.parametrize(
+    "z, confidence, verdict",
+    [
+        (1.95, 0.95, cmp.AGREES),
+        (1.97, 0.95, cmp.DIFFERS),
+        (-1.97, 0.95, cmp.DIFFERS),
+        (2.5, 0.99, cmp.AGREES),
+        (2.6, 0.99, cmp.DIFFERS),
+    ],
+)
+def test_the_verdict_turns_at_the_confidences_quantile(z, confidence, verdict):
+    """Eight piles 30 + z c -+ 1 at L = 25, c the combined error: z lands just either side of the
+    two-sided quantile (1.960 at 95 %, 2.576 at 99 %)."""
+    entry = PAPER["grains_per_pile"][0]
+    se_pilesim = math.sqrt(8 / 7) / math.sqrt(8)  # sd of four -1 and four +1 deviations, over sqrt(8)
+    combined = math.hypot(se_pilesim, cmp.paper_se(entry))
+    mean = float(entry["value"]) + z * combined
+    banks = pd.DataFrame({"L": [25.0] * 8, "N": [mean - 1, mean + 1] * 4})
+    r = row(pd.DataFrame(cmp.grains_rows(PAPER, banks, confidence)), "N", 25.0)
+    assert r["z"] == pytest.approx(z, rel=1e-9) and r["verdict"] == verdict
+
+
+def test_a_falling_trend_agrees_with_a_paper_that_states_a_fall_and_differs_from_one_that_states_a_rise():
+    rng = np.random.default_rng(2)
+    falling = rng.normal(-1.0, 0.1, 200)
+    fall, rise = {"name": "x", "sign": -1, "what": "falls"}, {"name": "x", "sign": 1, "what": "rises"}
+    assert cmp._trend_row(fall, "q", -1.0, falling, "", 1, 0.95)["verdict"] == cmp.AGREES
+    assert cmp._trend_row(rise, "q", -1.0, falling, "", 1, 0.95)["verdict"] == cmp.DIFFERS
+    assert cmp._trend_row(fall, "q", 1.0, -falling, "", 1, 0.95)["verdict"] == cmp.DIFFERS
+    # fewer than 20 replicates: no interval, no verdict
+    assert cmp._trend_row(fall, "q", -1.0, falling[:19], "", 1, 0.95)["verdict"] == cmp.NOT_RUN
+
+
+def test_a_w_c_inf_away_from_the_papers_differs():
+    peaks = pd.DataFrame([{"L": 25.0, "ok": True, "flag": ""}, {"L": 50.0, "ok": True, "flag": ""}])
+    critical = {"ok": True, "lengths_used": [25.0, 50.0], "w_c_inf": 4.5, "w_c_inf_lo": 4.3, "w_c_inf_hi": 4.7}
+    r = cmp.critical_row(PAPER, critical, peaks, 0.95)
+    se = 0.4 / (2 * 1.959964)
+    assert r["z"] == pytest.approx(-0.5 / math.hypot(se, 0.1), rel=1e-5) and r["verdict"] == cmp.DIFFERS
+    assert cmp.critical_row(PAPER, {"ok": False}, peaks, 0.95)["verdict"] == cmp.NOT_RUN
+
+
+def test_the_reported_w_c_inf_interval_covers_the_truth_in_95_percent_of_studies():
+    """300 synthetic studies with a known w_c(inf) = 5 and slope -60 in 1/L, at the default study's
+    unequal pile counts (48, 32, 24, 16, 8): every pile gives its own w_c(L) (scatter 1.2), w_c(L) is
+    their mean, and its replicates scatter as w_c(L) does between independent banks (what the
+    workflow's error scale makes of the pile bootstrap); w_c(inf) and its interval come from the
+    function the workflow calls (the percentile interval of the replicates' refits)."""
+    rng = np.random.default_rng(20261223)
+    piles = {25.0: 48, 50.0: 32, 75.0: 24, 100.0: 16, 125.0: 8}
+    replicates, studies, covered = 300, 300, 0
+    for _ in range(studies):
+        peaks, reps = [], []
+        for length, n in piles.items():
+            estimate = (5.0 - 60.0 / length + rng.normal(0.0, 1.2, n)).mean()
+            boot = estimate + rng.normal(0.0, 1.2 / math.sqrt(n), replicates)
+            peaks.append({"L": length, "ok": True, "w_c": estimate, "w_c_se": boot.std(ddof=1)})
+            reps.append(pd.DataFrame({"L": length, "replicate": np.arange(replicates), "w_c": boot}))
+        result = statistics.critical_width_at_infinity(pd.DataFrame(peaks), pd.concat(reps), 0.95)
+        assert result["ok"] and result["w_c_inf_lo"] < result["w_c_inf"] < result["w_c_inf_hi"]
+        covered += result["w_c_inf_lo"] <= 5.0 <= result["w_c_inf_hi"]
+    assert abs(covered / studies - 0.95) <= 0.03
+
+
+def test_the_pile_bootstrap_alone_is_too_narrow_at_a_few_piles():
+    """Why the workflow widens w_c(L)'s replicates (fits.W_C_ERROR_SCALE): the same studies with the
+    replicates of the pile bootstrap as they come (the package's own streams) cover w_c(inf) in
+    clearly fewer than 95 % of them, since a bootstrap of n piles spreads as (n - 1)/n of the
+    sampling variance and the large sizes, which weigh most in the extrapolation, have 16 and 8."""
+    rng = np.random.default_rng(20261223)
+    piles = {25.0: 48, 50.0: 32, 75.0: 24, 100.0: 16, 125.0: 8}
+    replicates, studies, covered = 300, 300, 0
+    for study in range(studies):
+        peaks, reps = [], []
+        for length, n in piles.items():
+            per_pile = 5.0 - 60.0 / length + rng.normal(0.0, 1.2, n)
+            boot = per_pile[statistics.length_picks(n, replicates, study, length)].mean(axis=1)
+            peaks.append({"L": length, "ok": True, "w_c": per_pile.mean(), "w_c_se": boot.std(ddof=1)})
+            reps.append(pd.DataFrame({"L": length, "replicate": np.arange(replicates), "w_c": boot}))
+        result = statistics.critical_width_at_infinity(pd.DataFrame(peaks), pd.concat(reps), 0.95)
+        covered += result["w_c_inf_lo"] <= 5.0 <= result["w_c_inf_hi"]
+    assert covered / studies < 0.92
 
 
 def test_the_markdown_has_a_row_per_quantity(table):
@@ -257,21 +350,3 @@ def test_the_summary_names_each_widening_with_its_lengths():
     assert "widened 1.4x at L = 25, 50, 2.1x at L = 75, 100 about each estimate" in widening_note(per_l)
     assert "widened 1.4x about" in widening_note(per_l.assign(error_scale=1.4))
     assert widening_note(per_l.assign(error_scale=1.0)) == ""
-
-
-def test_pilesim_readme_fills_both_generated_blocks(tmp_path):
-    from pilesim import cli
-
-    res = tmp_path / "results"
-    (res / "beyond").mkdir(parents=True)
-    (res / "summary.md").write_text("| L | piles |\n")
-    (res / "paper_comparison.md").write_text("| quantity | paper |\n")
-    (res / "beyond" / "findings.md").write_text("# title\n\n| study | w_c |\n")
-    readme = tmp_path / "README.md"
-    readme.write_text(f"top\n{cli.START}\nold\n{cli.END}\nmiddle\n{cli.BEYOND_START}\nold\n{cli.BEYOND_END}\nend\n")
-    assert cli.main(["readme", "--readme", str(readme), "--results", str(res), "--run", "run X"]) == 0
-    text = readme.read_text()
-    assert "old" not in text and text.count("run X") == 2 and "| study | w_c |" in text and "# title" not in text
-    assert text.startswith("top\n") and "\nmiddle\n" in text and text.endswith("end\n")
-    with pytest.raises(ValueError, match="no generated block"):
-        cli.replace_block("no markers", cli.START, cli.END, ["x"])

@@ -1,4 +1,4 @@
-"""Discharge: the observables and the extreme cases of the issue."""
+"""Discharge: the observables and the extreme cases (a closed hole, a hole as wide as the floor, ...)."""
 
 import numpy as np
 import pytest

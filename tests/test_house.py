@@ -19,7 +19,7 @@ def tracked_files():
 
 def test_no_tracked_file_points_outside_the_repository():
     # the model is documented in docs/model.md; a clone has nothing beside it
-    needle = "shared" + "/"  # what the grep of the issue looks for, spelt in two so that this file passes
+    needle = "shared" + "/"  # the folder beside the checkout, spelt in two so that this file passes
     offenders = []
     for path in tracked_files():
         try:

@@ -148,10 +148,21 @@ def test_just_below_the_two_body_bound_is_stable(zeta):
 
 
 def test_step_and_run_agree_and_are_deterministic():
-    a = Simulation([[0.0, 3.0], [0.4, 5.0]], [1.0, 0.96], floor=Floor(6.0))
-    b = Simulation([[0.0, 3.0], [0.4, 5.0]], [1.0, 0.96], floor=Floor(6.0))
+    def scene():
+        return Simulation([[0.0, 3.0], [0.4, 5.0]], [1.0, 0.96], floor=Floor(6.0))
+
+    a, b, c = scene(), scene(), scene()
     a.run(4.0)
     for _ in range(4):
         b.run(1.0)
-    assert a.steps_done == b.steps_done
-    assert np.array_equal(a.positions, b.positions) and np.array_equal(a.spins, b.spins)
+    # step() in uneven pieces, to the same count: the same state bit for bit
+    done = 0
+    for k in (1, 7, 250, 1000):
+        c.step(k)
+        done += k
+    c.step(a.steps_done - done)
+    assert a.steps_done == b.steps_done == c.steps_done > 1000
+    for other in (b, c):
+        assert np.array_equal(a.positions, other.positions) and np.array_equal(a.spins, other.spins)
+        assert np.array_equal(a.velocities, other.velocities)
+    assert a.positions[:, 1].max() < 2.0  # the grains fell onto the floor: the runs did something

@@ -2,6 +2,7 @@
 
 import json
 import os
+import site
 import subprocess
 import sys
 import zipfile
@@ -24,9 +25,21 @@ def test_a_wheel_installs_in_a_fresh_virtualenv_and_runs(tmp_path):
     assert "pilesim/data/bench_pile_L75.parquet" in names  # the bench pile is package data
     meta = zipfile.ZipFile(wheel).read(next(n for n in names if n.endswith("METADATA"))).decode()
     assert "Requires-Python: >=3.11" in meta and "Requires-Dist: PyYAML" in meta and "License-Expression: MIT" in meta
-    # the dependencies come from this environment; pilesim itself only from the wheel
+    # the dependencies come from this environment; pilesim itself only from the wheel.  Inside a
+    # virtualenv, --system-site-packages would expose the base interpreter's packages, not this
+    # environment's: a .pth in the new venv names this environment's site directories instead (a
+    # path a .pth adds is not itself a site directory, so this environment's editable pilesim is
+    # not installed into the new one)
     venv = tmp_path / "venv"
-    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], check=True, timeout=300)
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=300)
+    inner = subprocess.run(
+        [str(venv / "bin" / "python"), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
+    outer = [p for p in site.getsitepackages() + [site.getusersitepackages()] if Path(p).is_dir()]
+    Path(inner, "outer_environment.pth").write_text("\n".join(outer) + "\n")
     pip = subprocess.run(
         [str(venv / "bin" / "python"), "-m", "pip", "install", "--no-deps", "--quiet", str(wheel)],
         capture_output=True,

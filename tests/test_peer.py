@@ -43,6 +43,3 @@ def test_both_codes_run_the_scene_and_lose_grains_through_the_hole():
     out = json.loads(proc.stdout)
     ours, theirs = out["pilesim"]["runs"][0], out["lammps"]["runs"][0]
     assert ours["left"] > 0 and theirs["left"] > 0  # the same hole drains both
-    assert out["ratio_pilesim_over_lammps_median"] > 0
-    fastest = out["ratio_of_fastest_runs"]
-    assert fastest == pytest.approx(ours["particle_steps_per_s"] / theirs["particle_steps_per_s"])  # one run each

@@ -12,14 +12,20 @@ from conftest import REPO, copy_workflow, snakemake
 
 
 def planned_jobs(workdir, configfile):
-    """{rule: count} of a dry run."""
-    out = snakemake(workdir, "-n", "--configfile", configfile, "--cores", "1").stdout
+    """{rule: count} of a dry run: {} only where Snakemake says there is nothing to be done; a plan it
+    cannot read fails the test (an unreadable plan must never pass as an empty one)."""
+    proc = snakemake(workdir, "-n", "--configfile", configfile, "--cores", "1")
+    out = proc.stdout + proc.stderr
+    if "Nothing to be done" in out:
+        assert "Job stats:" not in out, out[-3000:]
+        return {}
+    assert "Job stats:" in out, f"no plan in the dry run's output:\n{out[-3000:]}"
     jobs = {}
-    block = out.split("Job stats:")[-1] if "Job stats:" in out else ""
-    for line in block.splitlines():
+    for line in out.split("Job stats:")[-1].splitlines():
         m = re.match(r"^(\w+)\s+(\d+)$", line.strip())
         if m and m.group(1) != "total":
             jobs[m.group(1)] = int(m.group(2))
+    assert sum(jobs.values()) > 0, out[-3000:]
     return jobs
 
 
@@ -92,32 +98,32 @@ def test_fig1_shows_a_pile_chosen_by_its_stated_rule(project):
         assert not choice["matched"] and "none did" in choice["rule"]
 
 
-def test_readme_results_section_is_generated_from_the_run(project, tmp_path):
-    from pilesim.cli import END, START
+def test_pilesim_readme_rewrites_every_generated_block_from_the_run(project, tmp_path):
+    from pilesim.generated import BANK, RESULTS, block_of
 
-    readme = tmp_path / "README.md"
-    readme.write_text(f"# title\n\n{START}\nold numbers\n{END}\n\n## after\n")
-    proc = subprocess.run(
-        [
-            "python",
-            "-m",
-            "pilesim.cli",
-            "readme",
-            "--readme",
-            str(readme),
-            "--results",
-            "results",
-            "--run",
-            "the test run",
-        ],
-        cwd=project,
-        capture_output=True,
-        text=True,
-    )
+    repo = tmp_path / "repo"
+    (repo / "docs").mkdir(parents=True)
+    shutil.copy(REPO / "README.md", repo / "README.md")
+    for page in ("reproduction.md", "beyond.md"):
+        shutil.copy(REPO / "docs" / page, repo / "docs" / page)
+    cmd = ["pilesim", "readme", "--run", str(project), "--repo", str(repo), "--commit", "abc1234"]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
-    text = readme.read_text()
-    assert "old numbers" not in text and text.startswith("# title") and text.endswith("## after\n")
-    assert "the test run" in text and "not run at this configuration" in text and "| L | piles |" in text
+    block = block_of((repo / "README.md").read_text(), RESULTS)
+    assert block.startswith("pilesim 0.2.0 at commit abc1234; ") and "numerics portable" in block
+    assert "from the first job to the last" in block and "The paper, side by side:" in block
+    assert (project / "results" / "summary.md").read_text().strip() in block
+    for name in ("fig5.png", "fig4.png"):
+        assert (repo / "docs" / "img" / name).read_bytes() == (project / "figures" / name).read_bytes()
+    bank = block_of((repo / "docs" / "reproduction.md").read_text(), BANK)
+    lengths = yaml.safe_load((project / "config" / "test.yaml").read_text())["lengths"]
+    assert [line.split("|")[1].strip() for line in bank.splitlines()[3:]] == [str(v) for v in lengths]
+    # the tracked README's block has the structure the command writes: provenance, then the same tables
+    tracked = block_of((REPO / "README.md").read_text(), RESULTS)
+    assert tracked.startswith("pilesim ") and " at commit " in tracked.splitlines()[0]
+    headers = [line for line in block.splitlines() if line.startswith("| ") and "---" not in line][:2]
+    for header in headers:
+        assert header.split("|")[1:3] in [h.split("|")[1:3] for h in tracked.splitlines() if h.startswith("| ")]
 
 
 def planned_target_jobs(workdir, configfile, target):
@@ -273,7 +279,7 @@ def cost_prediction(project, name: str, *options: str) -> dict:
 def test_cost_model_predicts_the_refined_paper_grid_cheaper_with_its_refined_widths(project):
     refined, uniform = cost_prediction(project, "paper.yaml"), cost_prediction(project, "paper_uniform.yaml")
     # the 13 widths of the 0.5 grid and the two of the 0.25 grid beside each L's peak, as predicted
-    # from this run's peaks (a peak at the grid's edge adds one)
+    # from the run's peaks (a peak at the grid's edge adds one)
     per = refined["per_length"]
     assert all(13 <= p["widths"] <= 15 for p in per) and any(p["widths"] > 13 for p in per)
     assert refined["discharges"] == sum(p["piles"] * p["widths"] for p in per)
@@ -384,9 +390,14 @@ def test_damaged_files_are_detected_and_a_rerun_after_deleting_them_restores_the
     assert {p: p.read_bytes() for p in everything} == everything
 
 
+def partial_configfile(project) -> str:
+    (project / "partial.yaml").write_text("lengths: [25]\n")
+    return "partial.yaml"
+
+
 def test_a_partial_configfile_updates_the_default_configuration(project):
     # Snakemake's documented behaviour: --configfile and --config update config/config.yaml key by key
-    (project / "partial.yaml").write_text("lengths: [25]\n")
+    partial_configfile(project)
     jobs = planned_jobs(project, "partial.yaml")
     from pilesim.config import length_chunks, width_grid
 
@@ -400,7 +411,8 @@ def test_a_partial_configfile_updates_the_default_configuration(project):
 
 
 def test_replace_workflow_config_replaces_it(project):
-    proc = snakemake(project, "-n", "--replace-workflow-config", "--configfile", "partial.yaml", check=False)
+    partial = partial_configfile(project)  # each test writes what it reads: independent of order
+    proc = snakemake(project, "-n", "--replace-workflow-config", "--configfile", partial, check=False)
     assert proc.returncode != 0 and "widths" in proc.stdout + proc.stderr  # a required key the file lacks
 
 
@@ -431,7 +443,7 @@ def test_a_movie_of_one_discharge_leaves_the_study_alone(project):
 
 def test_lint_is_clean():
     # One lint is expected and accepted: "Specify a conda environment or container for each rule".
-    # environment.txt is the deployment; a conda or container path could not be tested from our
+    # environment.txt is the deployment; a conda or container path could not be tested from the project's
     # machines (no conda channel, no container registry), and an untested deployment path is worse
     # than none. Every other lint fails the test.
     proc = snakemake(REPO, "--lint", "--configfile", "config/test.yaml", check=False)
@@ -448,9 +460,15 @@ def test_snakefmt_is_clean():
 
 
 def test_cheap_rules_are_local_and_the_slurm_profile_leaves_account_and_partition_to_the_plugin():
-    text = (REPO / "Snakefile").read_text()
-    block = text.split("localrules:", 1)[1].split("\n\n", 1)[0]
-    local = {name.strip(" ,") for name in block.split() if name.strip(" ,")}
+    # `localrule: True` in the rule itself, beside what it does
+    local, rules = set(), set()
+    for path in [REPO / "Snakefile", *(REPO / "workflow" / "rules").glob("*.smk")]:
+        for name, body in re.findall(r"^(?:rule|checkpoint) (\w+):\n((?:[ #].*\n|\n)*)", path.read_text(), re.M):
+            rules.add(name)
+            if re.search(r"^    localrule: True$", body, re.M):
+                local.add(name)
+    assert "localrules:" not in (REPO / "Snakefile").read_text()
+    assert len(rules) > 40 and local < rules
     cheap = {"all", "deposit_bank_table", "discharge_table", "report_config", "verification", "verification_figures"}
     for stage in ("statistics", "figures"):
         cheap |= set(re.findall(r"^rule (\w+):", (REPO / "workflow" / "rules" / f"{stage}.smk").read_text(), re.M))
@@ -500,3 +518,30 @@ def test_switching_the_refinement_on_in_a_finished_coarse_run_refines_it(project
     assert jobs.get("discharge_refine_widths") == 1 and jobs.get("discharge_table") == 2
     assert jobs.get("statistics_peaks") == 1 and jobs.get("figures_fig4") == 1
     assert not any(rule.startswith("deposit") for rule in jobs)
+
+
+def test_a_real_partial_rerun_equals_a_clean_run_of_the_final_configuration(project, tmp_path_factory):
+    # the finished test study gains two piles at L = 10 and one width; Snakemake reruns what that
+    # touches, and every file must then be the bytes a clean run of the final configuration writes
+    work = tmp_path_factory.mktemp("partial") / "project"
+    shutil.copytree(project, work, symlinks=True)
+
+    def grow(cfg):
+        cfg["piles"] = {10: 6, 15: 4}
+        cfg["widths"]["max"] = 7.0
+
+    final = variant(work, "grown", grow)
+    done = snakemake(work, "--cores", "2", "--configfile", final)
+    ran = set(re.findall(r"rule (\w+):", done.stdout + done.stderr))
+    assert {"deposit_chunk", "discharge_chunk"} <= ran and "deposit_compile_kernels" not in ran
+    clean = copy_workflow(tmp_path_factory.mktemp("grown_clean"))
+    shutil.copy(work / final, clean / final)
+    snakemake(clean, "--cores", "2", "--configfile", final)
+    files = {p.relative_to(clean) for d in ("results", "figures") for p in (clean / d).rglob("*") if p.is_file()}
+    grown = {p.relative_to(work) for d in ("results", "figures") for p in (work / d).rglob("*") if p.is_file()}
+    # the partial run keeps the first run's files of the widths the grown grid still has, and no others
+    assert files <= grown and len(files) > 40
+    assert sorted(str(f) for f in grown - files if "verification" not in f.parts) == []
+    assert [str(f) for f in sorted(files) if (clean / f).read_bytes() != (work / f).read_bytes()] == []
+    again = snakemake(work, "--cores", "2", "--configfile", final)
+    assert "Nothing to be done" in again.stdout + again.stderr

@@ -5,6 +5,7 @@ from .deposition import DepositionProtocol, deposit
 from .discharge import DischargeProtocol, DischargeResult, discharge
 from .equilibrium import EquilibriumCriteria
 from .errors import PileFileError, StabilityError
+from .io import read_pile, write_pile
 from .params import Floor, Params
 from .pile import Pile
 from .simulation import Simulation
@@ -22,5 +23,7 @@ __all__ = [
     "StabilityError",
     "deposit",
     "discharge",
+    "read_pile",
+    "write_pile",
 ]
-__version__ = "0.1.0"
+__version__ = "0.2.0"

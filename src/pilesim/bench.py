@@ -1,10 +1,9 @@
 """``python -m pilesim.bench``: the standard scene, one JSON line on stdout.
 
 Scene: an L = 75 pile of about 500 grains at rest (``data/bench_pile_L75.parquet``,
-made by ``pilesim.deposit(75, seed=1)`` with every stage at ``Params.dt_safety``, the first
-landing's steps, and kept as it was made: ``--rebuild-fixture`` deposits it again, bit-identical
-up to the twenty-first landing's engine, another pile of the same protocol since the kernels
-fuse multiply-adds),
+made by ``pilesim.deposit(75, seed=1)`` with every stage at ``Params.dt_safety``, the steps of
+commit 6d577fb, and kept as it was made so that every commit is timed on the same 588 grains;
+``--rebuild-fixture`` deposits it again, another pile of the same protocol with today's rounding),
 a hole of width 5 opened at the centre, 100 000 steps at dt = 1e-3, one core.
 Compile time is measured separately and excluded; the run is repeated and the
 median reported.  A second, instrumented pass splits the time into neighbour
@@ -35,7 +34,7 @@ from .params import Floor, Params
 from .pile import Pile, restore
 
 #: the standard scene's Verlet skin, fixed (with its dt = 1e-3) so that its rate compares across
-#: landings and with LAMMPS; Params.skin, the workflow's, is tuned for the stages' coarser steps
+#: commits and with LAMMPS; Params.skin, the workflow's, is tuned for the stages' coarser steps
 SCENE_SKIN = 0.3
 
 
@@ -216,7 +215,7 @@ def against(rev: str, pairs: int, steps: int, dt: float) -> dict:
     }
 
 
-# The API workload of issue 10's measure, written with the public API that every landing has
+# The API workload, written with the public API that every commit since 6d577fb has
 # (deposit, discharge, default settings), so that the same text runs in an old tree and in this one.
 WORKLOAD = """
 import json, sys, time
@@ -472,8 +471,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.rebuild_fixture:
         from .deposition import DepositionProtocol, deposit
 
-        first_landing = DepositionProtocol(rain_dt_safety=None, relax_dt_safety=None)
-        write_bank([deposit(75.0, seed=1, params=Params(skin=SCENE_SKIN), protocol=first_landing)], fixture_path())
+        first_protocol = DepositionProtocol(rain_dt_safety=None, relax_dt_safety=None)
+        write_bank([deposit(75.0, seed=1, params=Params(skin=SCENE_SKIN), protocol=first_protocol)], fixture_path())
     pile = read_pile(fixture_path())
     params = Params(dt=args.dt, skin=SCENE_SKIN if args.skin is None else args.skin)
 

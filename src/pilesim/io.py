@@ -61,7 +61,7 @@ BENCH_FIXTURE = "bench_pile_L75.parquet"
 
 def fixture_path() -> str:
     """The standard benchmark scene's pile (package data): an L = 75 bank pile, ``deposit(75, seed=1)``
-    with every stage at ``Params.dt_safety`` (the first landing's steps; kept so that benchmarks
+    with every stage at ``Params.dt_safety`` (the steps of commit 6d577fb; kept so that benchmarks
     compare across commits on the same 588 grains)."""
     return str(resources.files("pilesim") / "data" / BENCH_FIXTURE)
 
@@ -181,7 +181,7 @@ def write_table(df: pd.DataFrame, path: PathLike) -> None:
 #: ``pq.read_table`` and ``pd.read_parquet`` go through Arrow's dataset scanner, which starts a
 #: native worker thread even with ``use_threads=False``; a short job's interpreter can exit while it is
 #: still joinable and abort with "terminate called without an active exception" (apache/arrow#34314,
-#: #39862; seen in our workflow tests even after the scanner's own threads were turned off). A sealed
+#: #39862; seen in the workflow tests even after the scanner's own threads were turned off). A sealed
 #: file is already in memory: the plain single-file reader decodes it on the calling thread only.
 def _arrow_table(data: bytes) -> pa.Table:
     return pq.ParquetFile(pa.BufferReader(data)).read(use_threads=False)
@@ -251,14 +251,20 @@ def read_bank(path: PathLike) -> list[Pile]:
     return [_pile_of_row(row) for row in table.to_pylist()]
 
 
+def write_pile(pile: Pile, path: PathLike) -> None:
+    """One pile as a bank file of its own (checksummed, written atomically); :func:`read_pile` reads it."""
+    write_bank([pile], path)
+
+
 def read_pile(path: PathLike, pile_id: int | None = None) -> Pile:
     """The pile ``pile_id`` of a bank file (None: the file must hold exactly one)."""
     piles = read_bank(path)
+    ids = ", ".join(str(p.pile_id) for p in piles)
     if pile_id is None:
         if len(piles) != 1:
-            raise PileFileError(f"{path}: holds {len(piles)} piles; name one with pile_id")
+            raise PileFileError(f"{path}: holds {len(piles)} piles (ids {ids}); name one with pile_id")
         return piles[0]
     for p in piles:
         if p.pile_id == pile_id:
             return p
-    raise PileFileError(f"{path}: no pile with id {pile_id}")
+    raise PileFileError(f"{path}: no pile with id {pile_id} (it holds {ids})")

@@ -4,6 +4,8 @@ files out (written atomically).  The scripts only unpack ``snakemake``."""
 from __future__ import annotations
 
 import logging
+import os
+import platform
 import time
 from collections.abc import Sequence
 from contextlib import contextmanager
@@ -53,8 +55,9 @@ def setup_logging(path: str | None) -> None:
     logging.captureWarnings(True)
 
 
-def compile_kernels(out: str) -> None:
-    """Compile (or load) every kernel once, before jobs fan out, so they do not race on the cache."""
+def compile_kernels(out: str, machine_out: str | None = None) -> None:
+    """Compile (or load) every kernel once, before jobs fan out, so they do not race on the cache;
+    the machine the run starts on goes to ``machine_out`` (benchmarks/, apart from the results)."""
     from .core import kernel_hash
     from .core.compile import compile_target
 
@@ -66,6 +69,24 @@ def compile_kernels(out: str) -> None:
     log.info("numerics %(numerics)s: compiled for %(cpu_target)s, contraction %(contract)s", target)
     # the mode, not the CPU name: NUMBA_CPU_NAME may name another target of the same bits
     write_json({"kernel_hash": kernel_hash(), "numerics": target["numerics"]}, out)
+    if machine_out:
+        write_json(machine(), machine_out)
+
+
+def machine() -> dict:
+    """The CPU (its model and LLVM's name for it), the cores, Python and pilesim's version."""
+    import llvmlite.binding as ll
+
+    from . import __version__
+    from .bench import cpu_model
+
+    return {
+        "version": __version__,
+        "cpu": cpu_model(),
+        "llvm_cpu": ll.get_host_cpu_name(),
+        "cores": os.cpu_count(),
+        "python": platform.python_version(),
+    }
 
 
 def deposit_chunk(
@@ -336,7 +357,7 @@ def paper_comparison(
     out_csv: str,
     out_md: str,
 ) -> None:
-    """Every number the paper reports against ours (results/paper_comparison.csv and .md)."""
+    """Every number the paper reports against pilesim's (results/paper_comparison.csv and .md)."""
     from .analysis import comparison
     from .io import read_yaml
 

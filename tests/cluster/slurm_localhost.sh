@@ -2,8 +2,10 @@
 # A real SLURM on localhost: installs Debian's slurm-wlm and munge, starts munged,
 # slurmctld and slurmd, runs config/test.yaml with --workflow-profile profiles/slurm,
 # checks that every discharge group asked for one core and that the results are identical
-# to a local run, and stops every daemon it started by its PID.  Every wait is time-bounded:
-# a broken cluster fails, never hangs.
+# to a local run (the same set of files both ways, byte for byte), then stops every daemon it
+# started by its PID, cancels every SLURM job it submitted by its id, and removes every file and
+# directory it created (PILESIM_SLURM_KEEP=1 keeps the work directory for a post-mortem).  Every
+# wait is time-bounded: a broken cluster fails, never hangs.
 # Usage: bash tests/cluster/slurm_localhost.sh [LOCAL_RUN]   (as root; 5-8 min, most of it job
 # polling). LOCAL_RUN: a finished local run of config/test.yaml to compare with (the tests pass
 # theirs); without it the script makes its own.
@@ -12,6 +14,7 @@ REPO=$(cd "$(dirname "$0")/../.." && pwd)
 LOCAL_RUN=${1:-}
 WORK=$(mktemp -d /tmp/pilesim-slurm.XXXXXX)
 PIDS=()
+CREATED=()  # files and directories outside $WORK that this script made, removed in reverse order
 say() { printf '[slurm-test] %s\n' "$*"; }
 
 SYSTEM_CONF=/etc/slurm/slurm.conf
@@ -22,12 +25,23 @@ cleanup() {
     timeout 20 tail --pid="$pid" -f /dev/null 2>/dev/null || kill -9 "$pid" 2>/dev/null || true
   done
   say "stopped daemons: ${PIDS[*]:-none}"
-  pkill -f "$WORK" 2>/dev/null || true  # anything else of ours still bound to the work dir
   # put back whatever slurm.conf the machine had
   if [ -e "$WORK/slurm.conf.orig" ]; then mv -f "$WORK/slurm.conf.orig" "$SYSTEM_CONF"
-  elif [ -e "$WORK/slurm.conf.ours" ]; then rm -f "$SYSTEM_CONF"; fi
+  elif [ -e "$WORK/slurm.conf.new" ]; then rm -f "$SYSTEM_CONF"; fi
+  local i
+  for ((i = ${#CREATED[@]} - 1; i >= 0; i--)); do
+    if [ -d "${CREATED[$i]}" ]; then rmdir "${CREATED[$i]}" 2>/dev/null || true; else rm -f "${CREATED[$i]}"; fi
+  done
+  say "removed what it created: ${CREATED[*]:-nothing}"
+  if [ "${PILESIM_SLURM_KEEP:-0}" = 1 ]; then say "kept $WORK"; else rm -rf "$WORK"; fi
 }
-trap cleanup EXIT
+# jobs submitted by this script's SLURM run, cancelled by id (while slurmctld still runs)
+cancel_jobs() {
+  local ids
+  ids=$(sed -n 's/.*submitted with SLURM jobid \([0-9]*\).*/\1/p' "$WORK/slurm.log" 2>/dev/null | sort -u | tr '\n' ' ')
+  [ -z "$ids" ] || { timeout 20 scancel $ids 2>/dev/null || true; say "cancelled jobs (if still queued): $ids"; }
+}
+trap 'cancel_jobs; cleanup' EXIT
 
 if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
   say "installing slurm-wlm and munge"
@@ -36,13 +50,15 @@ if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
   timeout 1200 apt-get install -y -qq --no-install-recommends slurm-wlm munge >/dev/null
 fi
 
-# munge: a key, its directories, the daemon in the foreground (so that its PID is ours)
-install -d -m 0700 -o munge -g munge /etc/munge /var/lib/munge /var/log/munge
-install -d -m 0755 -o munge -g munge /run/munge
+# munge: a key, its directories, the daemon in the foreground (so that $! is its PID)
+for d in /etc/munge /var/lib/munge /var/log/munge /run/munge; do
+  [ -e "$d" ] || { install -d -m 0700 -o munge -g munge "$d"; CREATED+=("$d"); }
+done
 if [ ! -s /etc/munge/munge.key ]; then
   dd if=/dev/urandom bs=1 count=1024 of=/etc/munge/munge.key status=none
   chown munge:munge /etc/munge/munge.key
   chmod 0400 /etc/munge/munge.key
+  CREATED+=(/etc/munge/munge.key)
 fi
 chmod 0755 "$WORK"  # munged wants every directory above its socket traversable
 install -d -m 0755 -o munge -g munge "$WORK/munge"
@@ -88,8 +104,8 @@ PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
 
 # srun inside a batch job finds its configuration at the default path only
-mkdir -p /etc/slurm
-if [ -e "$SYSTEM_CONF" ]; then cp -p "$SYSTEM_CONF" "$WORK/slurm.conf.orig"; else touch "$WORK/slurm.conf.ours"; fi
+[ -e /etc/slurm ] || { mkdir /etc/slurm; CREATED+=(/etc/slurm); }
+if [ -e "$SYSTEM_CONF" ]; then cp -p "$SYSTEM_CONF" "$WORK/slurm.conf.orig"; else touch "$WORK/slurm.conf.new"; fi
 cp "$SLURM_CONF" "$SYSTEM_CONF"
 
 slurmctld -D -i -f "$SLURM_CONF" &
@@ -165,8 +181,14 @@ import sys
 from pathlib import Path
 
 local, slurm = map(Path, sys.argv[1:])
-# wall times live in benchmarks/, so every file of results/ and figures/ must be the same bytes
-files = sorted(p.relative_to(local) for d in ("results", "figures") for p in (local / d).rglob("*") if p.is_file())
+# wall times live in benchmarks/, so results/ and figures/ must hold the same files, the same bytes
+def listing(root):
+    return {p.relative_to(root) for d in ("results", "figures") for p in (root / d).rglob("*") if p.is_file()}
+
+
+local_only, slurm_only = sorted(map(str, listing(local) - listing(slurm))), sorted(map(str, listing(slurm) - listing(local)))
+assert not local_only and not slurm_only, ("only local:", local_only, "only SLURM:", slurm_only)
+files = sorted(listing(local))
 assert len(files) > 40, files
 different = [str(f) for f in files if (local / f).read_bytes() != (slurm / f).read_bytes()]
 assert not different, different

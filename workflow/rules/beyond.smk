@@ -23,6 +23,7 @@ rule beyond_analysis:
         "logs/beyond/analysis.log",
     benchmark:
         "benchmarks/beyond/analysis.tsv"
+    localrule: True
     params:
         studies={study: study_files(study) for study in STUDIES},
         replicates=config["beyond"]["bootstrap"],
@@ -40,3 +41,4 @@ rule beyond:
         rules.beyond_analysis.output,
         [f"scenarios/{name}/results/summary.md" for name in SCENARIOS],
         [f"scenarios/{name}/results/paper_comparison.md" for name in SCENARIOS],
+    localrule: True

@@ -1,4 +1,4 @@
-# Stage 5: the paper, side by side -- every number it reports against ours, with a
+# Stage 5: the paper, side by side -- every number it reports against pilesim's, with a
 # verdict.  The paper's values are a versioned data file of the package (an input:
 # editing it reruns this rule alone).
 from pilesim.io import paper_values_path
@@ -25,6 +25,7 @@ rule comparison_paper:
         "logs/comparison/paper.log",
     benchmark:
         "benchmarks/comparison/paper.tsv"
+    localrule: True
     params:
         replicates=STATS["bootstrap"],
         confidence=STATS["confidence"],

@@ -4,6 +4,8 @@
 rule deposit_compile_kernels:
     output:
         KERNELS,
+        # the machine the run starts on, for the provenance line of `pilesim readme`
+        machine="benchmarks/machine.json",
     log:
         "logs/deposit_compile_kernels.log",
     benchmark:
@@ -47,5 +49,6 @@ rule deposit_bank_table:
         "logs/deposit/L{L}_bank_table.log",
     benchmark:
         "benchmarks/deposit/L{L}_bank_table.tsv"
+    localrule: True
     script:
         "../scripts/bank_table.py"

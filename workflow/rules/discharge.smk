@@ -35,6 +35,7 @@ checkpoint discharge_refine_widths:
         "logs/discharge/refine_widths.log",
     benchmark:
         "benchmarks/discharge/refine_widths.tsv"
+    localrule: True
     params:
         lengths=LENGTHS,
         widths=RESOLVED["widths"],
@@ -51,6 +52,7 @@ rule discharge_table:
         "logs/discharge/L{L}_table.log",
     benchmark:
         "benchmarks/discharge/L{L}_table.tsv"
+    localrule: True
     script:
         "../scripts/concat_tables.py"
 

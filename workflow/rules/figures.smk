@@ -14,6 +14,7 @@ rule figures_fig1:
         "logs/figures/fig1.log",
     benchmark:
         "benchmarks/figures/fig1.tsv"
+    localrule: True
     params:
         style=FIGS["fig1"]["style"],
     script:
@@ -36,6 +37,7 @@ rule figures_fig1_forces:
         "logs/figures/fig1_forces.log",
     benchmark:
         "benchmarks/figures/fig1_forces.tsv"
+    localrule: True
     params:
         widths=[float(w) for w in fig1_widths()],
         style=FIGS["fig1"]["style"],
@@ -54,6 +56,7 @@ rule figures_fig2:
         "logs/figures/fig2.log",
     benchmark:
         "benchmarks/figures/fig2.tsv"
+    localrule: True
     params:
         length=float(shown_length("fig2")),
         widths=FIGS["fig2"]["widths"],
@@ -76,6 +79,7 @@ rule figures_collapse_probability:
         "logs/figures/collapse_probability.log",
     benchmark:
         "benchmarks/figures/collapse_probability.tsv"
+    localrule: True
     params:
         style=FIGS["fig2"]["style"],
     script:
@@ -92,6 +96,7 @@ rule figures_fig3:
         "logs/figures/fig3.log",
     benchmark:
         "benchmarks/figures/fig3.tsv"
+    localrule: True
     params:
         style=FIGS["fig3"]["style"],
     script:
@@ -109,6 +114,7 @@ rule figures_fig4:
         "logs/figures/fig4.log",
     benchmark:
         "benchmarks/figures/fig4.tsv"
+    localrule: True
     params:
         style=FIGS["fig4"]["style"],
     script:
@@ -126,6 +132,7 @@ rule figures_fig5:
         "logs/figures/fig5.log",
     benchmark:
         "benchmarks/figures/fig5.tsv"
+    localrule: True
     params:
         style=FIGS["fig5"]["style"],
     script:

@@ -12,6 +12,7 @@ rule report_config:
         "logs/report_config.log",
     benchmark:
         "benchmarks/report_config.tsv"
+    localrule: True
     params:
         config=RESOLVED,
     script:

@@ -11,6 +11,7 @@ rule statistics_cdf:
         "logs/statistics/cdf.log",
     benchmark:
         "benchmarks/statistics/cdf.tsv"
+    localrule: True
     script:
         "../scripts/cdf.py"
 
@@ -25,6 +26,7 @@ rule statistics_heights:
         "logs/statistics/heights.log",
     benchmark:
         "benchmarks/statistics/heights.tsv"
+    localrule: True
     params:
         replicates=STATS["bootstrap"],
         confidence=STATS["confidence"],
@@ -43,6 +45,7 @@ rule statistics_regimes:
         "logs/statistics/regimes.log",
     benchmark:
         "benchmarks/statistics/regimes.tsv"
+    localrule: True
     params:
         replicates=STATS["bootstrap"],
         confidence=STATS["confidence"],
@@ -62,6 +65,7 @@ rule statistics_peaks:
         "logs/statistics/peaks.log",
     benchmark:
         "benchmarks/statistics/peaks.tsv"
+    localrule: True
     # the bootstrap's peak fits are independent: up to 4 cores, capped by --cores (a local rule:
     # on a cluster it runs beside Snakemake itself, capped by --local-cores)
     threads: 4
@@ -85,6 +89,7 @@ rule statistics_critical_width:
         "logs/statistics/critical_width.log",
     benchmark:
         "benchmarks/statistics/critical_width.tsv"
+    localrule: True
     params:
         confidence=STATS["confidence"],
     script:
@@ -105,5 +110,6 @@ rule statistics_summary:
         "logs/statistics/summary.log",
     benchmark:
         "benchmarks/statistics/summary.tsv"
+    localrule: True
     script:
         "../scripts/summary.py"

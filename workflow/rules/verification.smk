@@ -201,6 +201,7 @@ rule verification_dt_defaults:
         "logs/verification/dt_defaults.log",
     benchmark:
         "benchmarks/verification/dt_defaults.tsv"
+    localrule: True
     script:
         "../scripts/verification_dt_defaults.py"
 
@@ -312,6 +313,7 @@ rule verification_figures:
         "logs/verification/figures.log",
     benchmark:
         "benchmarks/verification/figures.tsv"
+    localrule: True
     script:
         "../scripts/verification_figures.py"
 
@@ -422,6 +424,7 @@ rule verification_refinement:
         "logs/verification/refinement.log",
     benchmark:
         "benchmarks/verification/refinement.tsv"
+    localrule: True
     script:
         "../scripts/verification_refinement.py"
 
@@ -443,3 +446,4 @@ rule verification:
             "results/verification/dt_{stage}_verdict.csv",
             stage=["discharge", "relaxation", "rain"],
         ),
+    localrule: True

@@ -1,16 +1,18 @@
-"""The paper, side by side: every number it reports against ours, with a verdict.
+"""The paper, side by side: every number it reports against pilesim's, with a verdict.
 
 The paper's values live in ``pilesim/data/paper_values.yaml`` (with the citation and how each
 "+-" is read); this module only measures and compares.  Each row has the paper's value and error,
-ours with its interval and sample size, the difference in units of the combined error
-z = (ours - paper) / sqrt(se_ours^2 + se_paper^2), and a verdict:
+pilesim's value with its interval and sample size, the difference in units of the combined error
+z = (pilesim - paper) / sqrt(se_pilesim^2 + se_paper^2), and a verdict:
 
 - ``agrees`` (|z| <= the two-sided quantile of the confidence, 1.96 at 95 %), ``differs`` otherwise;
-- for a trend the paper states (a sign): ``agrees`` when our interval of the trend lies on the
+- for a trend the paper states (a sign): ``agrees`` when pilesim's interval of the trend lies on the
   paper's side of zero, ``differs`` when it lies on the other side, ``inconclusive`` when it
   contains zero;
 - ``not run at this configuration`` when the study has no data for it (a size not run, too few
-  sizes for a trend, no extrapolation).
+  sizes for a trend, no extrapolation);
+- ``not judged: fewer than 5 piles`` for a value measured over too few piles for its standard error
+  to mean anything (:data:`MIN_PILES`): the value and its interval are shown, no verdict.
 """
 
 from __future__ import annotations
@@ -25,6 +27,9 @@ from .statistics import height_matrix, length_picks
 
 NOT_RUN = "not run at this configuration"
 AGREES, DIFFERS, INCONCLUSIVE = "agrees", "differs", "inconclusive"
+#: fewest piles behind a mean (N, a regime boundary) for a verdict on it
+MIN_PILES = 5
+NOT_JUDGED = f"not judged: fewer than {MIN_PILES} piles"
 
 
 def paper_se(entry: dict) -> float:
@@ -39,15 +44,17 @@ def paper_se(entry: dict) -> float:
     raise ValueError(f"unknown error_kind {kind!r} in the paper's values")
 
 
-def _row(quantity, length, entry, ours, lo, hi, se, samples, note="", verdict=None, confidence=0.95):
+def _row(quantity, length, entry, value, lo, hi, se, samples, note="", verdict=None, confidence=0.95, min_samples=0):
     zq = norm.ppf(0.5 + 0.5 * confidence)
     z = np.nan
     if verdict is None:
-        if not np.isfinite(ours):
+        if not np.isfinite(value):
             verdict = NOT_RUN
+        elif samples < min_samples or not np.isfinite(se):
+            verdict = NOT_JUDGED
         else:
             combined = math.hypot(se, paper_se(entry))
-            z = (ours - float(entry["value"])) / combined if combined > 0 else np.inf
+            z = (value - float(entry["value"])) / combined if combined > 0 else np.inf
             verdict = AGREES if abs(z) <= zq else DIFFERS
     return {
         "quantity": quantity,
@@ -56,10 +63,10 @@ def _row(quantity, length, entry, ours, lo, hi, se, samples, note="", verdict=No
         "paper_error": float(entry["error"]) if "error" in entry else np.nan,
         "paper_error_kind": entry.get("error_kind", ""),
         "paper_samples": entry.get("samples", np.nan),
-        "ours": ours,
-        "ours_lo": lo,
-        "ours_hi": hi,
-        "ours_se": se,
+        "pilesim": value,
+        "pilesim_lo": lo,
+        "pilesim_hi": hi,
+        "pilesim_se": se,
         "samples": samples,
         "z": z,
         "verdict": verdict,
@@ -81,11 +88,23 @@ def grains_rows(paper: dict, banks: pd.DataFrame, confidence: float) -> list[dic
         se = sd / math.sqrt(g.size) if g.size > 1 else np.inf
         spread_z = (mean - float(entry["value"])) / math.hypot(sd, float(entry["error"]))
         note = (
-            f"pile-to-pile spread: ours {sd:.1f}, paper {float(entry['error']):g}; "
+            f"pile-to-pile spread: pilesim {sd:.1f}, paper {float(entry['error']):g}; "
             f"the difference is {spread_z:+.2f} combined spreads"
         )
         rows.append(
-            _row("N", length, entry, mean, mean - zq * se, mean + zq * se, se, g.size, note, confidence=confidence)
+            _row(
+                "N",
+                length,
+                entry,
+                mean,
+                mean - zq * se,
+                mean + zq * se,
+                se,
+                g.size,
+                note,
+                confidence=confidence,
+                min_samples=MIN_PILES,
+            )
         )
     return rows
 
@@ -109,7 +128,7 @@ def boundary_rows(paper: dict, boundaries: pd.DataFrame, confidence: float) -> l
             )
             continue
         boot = (hi - lo) / (2 * zq) if np.isfinite(lo) else 0.0
-        se = math.hypot(boot, step / math.sqrt(12.0))  # the bootstrap and our own grid's resolution
+        se = math.hypot(boot, step / math.sqrt(12.0))  # the bootstrap and the run's own grid resolution
         note = f"midpoint of the grid widths around the change (step {step:g}); split size s* = {b['split']:g}"
         rows.append(
             _row(
@@ -123,6 +142,7 @@ def boundary_rows(paper: dict, boundaries: pd.DataFrame, confidence: float) -> l
                 int(b["piles"]),
                 note,
                 confidence=confidence,
+                min_samples=MIN_PILES,
             )
         )
     return rows
@@ -241,7 +261,7 @@ def statement_rows(
         slope, se = float(critical["slope"]), float(critical["slope_se"])
         reps = np.random.default_rng(seed).normal(slope, se, 4000)  # the fit's normal interval
         row = _trend_row(entry, "d w_c / d(1/L)", slope, reps, "slope of the linear fit in 1/L", samples, confidence)
-        row["ours_lo"], row["ours_hi"] = slope - zq * se, slope + zq * se
+        row["pilesim_lo"], row["pilesim_hi"] = slope - zq * se, slope + zq * se
         rows.append(row)
     else:
         rows.append(_row("d w_c / d(1/L)", np.nan, entry, np.nan, np.nan, np.nan, np.nan, samples, "", verdict=NOT_RUN))
@@ -279,11 +299,11 @@ def comparison_markdown(table: pd.DataFrame, paper: dict, confidence: float) -> 
     head = [
         f"Reference: {paper['citation'].strip()}",
         "",
-        f"Ours: mean or fitted value with its {100 * confidence:.0f} % interval; z: difference in units of the"
-        " combined standard error (for a trend: ours over its bootstrap error; the paper column is the sign"
+        f"pilesim: mean or fitted value with its {100 * confidence:.0f} % interval; z: difference in units of the"
+        " combined standard error (for a trend: pilesim's over its bootstrap error; the paper column is the sign"
         " it states).",
         "",
-        "| quantity | L | paper | ours [interval] | n | z | verdict | note |",
+        "| quantity | L | paper | pilesim [interval] | n | z | verdict | note |",
         "|---|---|---|---|---|---|---|---|",
     ]
     lines = []
@@ -293,13 +313,13 @@ def comparison_markdown(table: pd.DataFrame, paper: dict, confidence: float) -> 
             if r["paper_error_kind"] == ""
             else f"{_num(r['paper'])} ± {_num(r['paper_error'])} ({r['paper_error_kind']})"
         )
-        ours = (
+        value = (
             "—"
-            if not np.isfinite(r["ours"])
-            else f"{_num(r['ours'], '{:.4g}')} [{_num(r['ours_lo'])}, {_num(r['ours_hi'])}]"
+            if not np.isfinite(r["pilesim"])
+            else f"{_num(r['pilesim'], '{:.4g}')} [{_num(r['pilesim_lo'])}, {_num(r['pilesim_hi'])}]"
         )
         lines.append(
-            f"| {r['quantity']} | {_num(r['L'], '{:g}')} | {paper_cell} | {ours} | {int(r['samples'])} | "
+            f"| {r['quantity']} | {_num(r['L'], '{:g}')} | {paper_cell} | {value} | {int(r['samples'])} | "
             f"{_num(r['z'], '{:+.2f}')} | {r['verdict']} | {r['note']} |"
         )
     counts = table["verdict"].value_counts()

@@ -2,14 +2,15 @@
 # Change a value here (with its source) and only the comparison is rerun.
 citation: >-
   Magalhães, Moreira & Atman, "Catastrophic regime in the discharge of a granular pile",
-  Phys. Rev. E (c. 2010).
+  Phys. Rev. E (2010).
 version: 1
 
-# Grains per pile after deposition, N_L.  The paper writes (3.1 +- 1.0) 10 etc.; its "+-" is
+# Grains per pile after deposition, N_L.  The paper writes N25 = (3 +- 1) x 10, N50 = (1.9 +- 0.3) x 10^2,
+# ... (Sec. III, with the five substrate sizes), so N25 = 30 +- 10; its "+-" is
 # read as the pile-to-pile spread (a standard error over 10 000 piles would be ~100x smaller),
 # so the error of its mean is spread / sqrt(samples).
 grains_per_pile:
-  - {L: 25, value: 31.0, error: 10.0, error_kind: spread, samples: 10000}
+  - {L: 25, value: 30.0, error: 10.0, error_kind: spread, samples: 10000}
   - {L: 50, value: 190.0, error: 30.0, error_kind: spread, samples: 10000}
   - {L: 75, value: 500.0, error: 50.0, error_kind: spread, samples: 5000}
   - {L: 100, value: 950.0, error: 70.0, error_kind: spread, samples: 5000}

@@ -48,7 +48,12 @@ def extreme_cases(length: float = 15.0, seed: int = 3) -> pd.DataFrame:
     def short_floor():
         p = deposit(4.0, seed, protocol=small)
         r = discharge(p, 1.0)
-        return f"N={p.n}, s={r.avalanche_size}, h={r.centre_height:.3f}", p.n >= 0 and r.stopped_by == "equilibrium"
+        # every grain is accounted for: out through the hole, over a side, or still on the floor
+        kept = len(r.grains)
+        return (
+            f"N={p.n}, s={r.avalanche_size}, sides={r.side_losses}, kept={kept}, h={r.centre_height:.3f}",
+            p.n > 0 and r.avalanche_size + r.side_losses + kept == p.n and r.stopped_by == "equilibrium",
+        )
 
     def empty():
         p = deposit(0.05, seed, protocol=DepositionProtocol(min_layers=3, max_layers=5))

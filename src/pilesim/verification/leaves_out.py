@@ -67,10 +67,12 @@ def leaves_out(
     steps: int = DEFAULTS.leaves_out_steps,
     length_free_fall: float = DEFAULTS.free_fall_length,
     seeds: int = DEFAULTS.seeds,
+    fixed_duration: float = DISCHARGE_EQUILIBRIUM.max_time,
 ) -> pd.DataFrame:
     """Each skipped piece of work: the wall time with it skipped and done, the work itself counted
     where it can be (``work_unit``: particle-steps or steps; deterministic, unlike the wall times of a
-    shared machine), and whether results agree."""
+    shared machine), and whether results agree.  The equilibrium stop is set against a fixed run of
+    ``fixed_duration`` (default the discharge's time cap: what a run without the stop must take)."""
     rows = []
     params = Params()
 
@@ -96,7 +98,7 @@ def leaves_out(
 
     # 1. free fall not simulated: the grain-steps avoided are counted exactly; wall times
     # and N differ between the two also through chaos (different piles), hence several seeds.
-    # The work with the fall is this run's own plus the fall's grain-steps it skipped: the other
+    # The work with the fall is the run's own plus the fall's grain-steps it skipped: the other
     # run's count is another trajectory's (at L = 10 its relaxation alone varies 2.5x between two
     # piles), so it goes into the note only
     ns_on, ns_off, t_on, t_off, skipped, simulated, simulated_full = [], [], 0.0, 0.0, 0.0, 0.0, 0.0
@@ -121,7 +123,7 @@ def leaves_out(
         t_off,
         f"N = {np.mean(ns_on):.1f} ± {np.std(ns_on, ddof=1) / math.sqrt(seeds):.1f}",
         f"N = {np.mean(ns_off):.1f} ± {np.std(ns_off, ddof=1) / math.sqrt(seeds):.1f}",
-        diff <= 3 * err + 1,
+        seeds >= 4 and diff <= 3 * err,  # a two-sample z within 3, on enough piles to have an error
         f"L = {length_free_fall:g}, {seeds} piles; {skipped / (skipped + simulated):.0%} of the grain-steps "
         f"skipped ({simulated:.3g} simulated vs {simulated_full:.3g} with the fall); mean N within 3 standard errors",
         counted=(simulated, simulated + skipped, "particle-steps"),
@@ -219,14 +221,14 @@ def leaves_out(
         force_tolerance=0.0,
         kinetic_tolerance=0.0,
         weight_tolerance=0.0,
-        max_time=r_on.duration * 3,
+        max_time=fixed_duration,
     )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         (r_off, t_off) = _timed(lambda: discharge(pile, w, params, DischargeProtocol(equilibrium=fixed)), 1)
     row(
         "stop at equilibrium",
-        f"a fixed run of 3x the time to equilibrium ({3 * r_on.duration:.0f})",
+        f"a fixed run of {fixed_duration:g} time units (equilibrium reached at {r_on.duration:.0f})",
         t_on,
         t_off,
         f"s = {r_on.avalanche_size}, h = {r_on.centre_height:.4f}",

@@ -20,7 +20,7 @@ from ..deposition import deposit
 from ..discharge import DischargeProtocol, centre_height, discharge, grain_steps_at
 from ..equilibrium import at_rest_near_centre, creep_since, snapshot
 
-#: h counts as the strict answer within this many d (the issue's proof criterion)
+#: h counts as the strict answer within this many d (the proof criterion of the stop-rule study)
 H_TOLERANCE = 1e-3
 
 
