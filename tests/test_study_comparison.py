@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from pilesim.io import write_table
-from pilesim.verification.dt_observables import Z95, deviation
+from pilesim.verification.compare import Z95, deviation
 from pilesim.verification.study_comparison import (
     _flagged,
     compare_studies,

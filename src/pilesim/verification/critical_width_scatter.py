@@ -27,7 +27,7 @@ from ..analysis.refinement import refine_grid
 from ..deposition import DepositionProtocol, deposit
 from ..discharge import DischargeProtocol
 from ..params import Params
-from .dt_observables import _discharge_bank
+from .compare import discharge_bank
 
 
 def bank_discharges(
@@ -49,10 +49,10 @@ def bank_discharges(
     w_c comes from."""
     bank = [deposit(float(length), int(seed), params, deposition, pile_id=k) for k in range(int(piles))]
     protocol = protocol or DischargeProtocol()
-    d, _, error = _discharge_bank(bank, widths, None, protocol)
+    d, _, error = discharge_bank(bank, widths, None, protocol)
     if not error and refinement:
         _, _, _, added = refine_grid(d, float(length), refinement)
-        more, _, error = _discharge_bank(bank, added, None, protocol)
+        more, _, error = discharge_bank(bank, added, None, protocol)
         d = pd.concat([d, more], ignore_index=True)
     if error:
         raise RuntimeError(f"critical width scatter L={length:g} seed={seed}: {error}")

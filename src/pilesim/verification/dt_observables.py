@@ -20,27 +20,17 @@ from scipy.stats import ks_2samp
 
 from ..analysis import fits, statistics
 from ..deposition import DepositionProtocol, deposit
-from ..discharge import DischargeProtocol, discharge
+from ..discharge import DischargeProtocol
 from ..errors import StabilityError
 from ..params import Params
-
-Z95 = 1.959964
-#: heights closer than this (in d) are the same height: the identity criterion of the stop-rule study
-HEIGHT_RESOLUTION = 1e-3
-
-
-def _discharge_bank(bank, widths, params: Params | None, protocol: DischargeProtocol):
-    """Every pile of ``bank`` discharged at every width: (rows, CPU s, error or ''); an unstable
-    discharge stops the sweep and keeps the rows done before it."""
-    rows = []
-    t0 = time.process_time()
-    try:
-        for p in bank:
-            for w in widths:
-                rows.append(discharge(p, float(w), params, protocol).row())
-    except StabilityError as exc:
-        return pd.DataFrame(rows), time.process_time() - t0, str(exc)[:200]
-    return pd.DataFrame(rows), time.process_time() - t0, ""
+from .compare import (
+    HEIGHT_RESOLUTION,
+    Z95,
+    deviation,
+    discharge_bank,
+    paired_statistics,
+    paired_z,
+)
 
 
 def _run(dt_safety: float, length: float, piles: int, widths, seed: int, protocol: DischargeProtocol):
@@ -59,7 +49,7 @@ def _bank_run(length, piles, widths, seed, params, deposition, protocol, dischar
     except StabilityError as exc:
         return pd.DataFrame(), [], time.process_time() - t0, 0.0, str(exc)[:200]
     cpu_deposit = time.process_time() - t0
-    rows, cpu_discharge, error = _discharge_bank(bank, widths, discharge_params, protocol)
+    rows, cpu_discharge, error = discharge_bank(bank, widths, discharge_params, protocol)
     return rows, [p.n for p in bank], cpu_deposit, cpu_discharge, error
 
 
@@ -190,20 +180,6 @@ def _keyed(obs: list[dict]) -> dict:
     return {(o["observable"], o["w"] if np.isfinite(o["w"]) else None): o for o in obs}
 
 
-def deviation(value: float, error: float, ref: float, ref_error: float) -> float:
-    """z of two independent estimates: their difference over the combined error. 0 where neither has
-    a value (no peak fitted at this size: no difference to detect) or both are exact and equal (every
-    pile drained: h = 0 at this w); NaN where only one has a value or no error judges the difference."""
-    err = math.hypot(error, ref_error) if np.isfinite(error) and np.isfinite(ref_error) else np.nan
-    if not np.isfinite(value) and not np.isfinite(ref):
-        return 0.0
-    if err > 0:
-        return (value - ref) / err
-    if value == ref:
-        return 0.0
-    return np.nan
-
-
 def _compared(obs, ref: dict, is_reference: bool, base: dict, ns, d, cpu_dep: float, cpu_dis: float) -> list[dict]:
     """The rows of one run's observables against the reference's (independent samples): z from the
     two errors, F(s) by a two-sample KS test."""
@@ -257,104 +233,6 @@ def _unstable_row(base: dict, ns, per_discharge: float) -> dict:
     }
 
 
-def _p_values(compared: pd.DataFrame) -> np.ndarray:
-    """Each comparison's two-sided p: the KS test's where there is one, else from z (an undefined
-    z, e.g. a peak fitted at one step only, is a difference: p = 0)."""
-    from scipy.stats import norm
-
-    z = compared["z"].to_numpy(dtype=float)
-    ks = compared["ks_p"].to_numpy(dtype=float)
-    from_z = np.where(np.isfinite(z), 2.0 * norm.sf(np.abs(np.nan_to_num(z, nan=0.0))), 0.0)
-    return np.where(np.isfinite(ks), ks, from_z)
-
-
-def holm_rejections(p: np.ndarray, alpha: float = 0.05) -> int:
-    """How many of the p-values Holm's step-down procedure rejects at family-wise level ``alpha``:
-    the k-th smallest (k = 0, 1, ...) is rejected while it is at most alpha / (m - k)."""
-    ordered = np.sort(np.asarray(p, dtype=float))
-    m = ordered.size
-    for k, value in enumerate(ordered):
-        if value > alpha / (m - k):
-            return k
-    return m
-
-
-def verdict(table: pd.DataFrame, cpu: str = "cpu_s_per_discharge", by: str = "dt_safety") -> pd.DataFrame:
-    """Per step (or per ``by``: the defaults study's ``setting``): observables compared, how many
-    differ at 95 % each, how many would by chance (5 % of them, and the 95 % upper bound of that
-    count), how many differ at family-wise 95 % (Holm over the step's observables), whether any
-    run was unstable, CPU per discharge; and ``consistent``: stable, no more single differences
-    than chance gives, none family-wise.
-
-    Why both counts: with some 40 observables per L, an exact copy of the reference flags about
-    two of them at 95 % each, so "no single flag" fails a fair sample about as often as not (the
-    0.24 step of the discharges, clean on two samples, flags three of 120 on a third). The
-    family-wise test keeps the chance of a false flag of the whole step at 5 %; the count keeps
-    many small shifts from passing unseen."""
-    out = []
-    for s, g in table.groupby(by, sort=by == "dt_safety"):
-        compared = g[g["observable"] != "stable"]
-        unstable = bool((g["unstable"] != "").any())
-        counts = difference_counts(compared)
-        out.append(
-            {
-                by: s,
-                **({"dt": float(g["dt"].iloc[0])} if "dt" in g else {}),
-                **counts,
-                "unstable": unstable,
-                "consistent": bool(not unstable and counts["consistent"]),
-                cpu: float(compared.groupby("L")[cpu].first().mean()) if len(compared) else np.nan,
-            }
-        )
-    return pd.DataFrame(out)
-
-
-def difference_counts(compared: pd.DataFrame) -> dict:
-    """The counts behind a verdict, for rows of observables compared with their reference (``z``,
-    ``ks_p``, ``indistinguishable``): how many, how many differ at 95 % each, chance's 95 % bound
-    of that count, how many differ at family-wise 95 % (Holm); ``consistent`` when some were
-    compared, no more differ than chance's bound and none family-wise."""
-    from scipy.stats import binom
-
-    n = len(compared)
-    differ = int((~compared["indistinguishable"].astype(bool)).sum())
-    chance = int(binom.ppf(0.95, n, 0.05)) if n else 0
-    familywise = holm_rejections(_p_values(compared)) if n else 0
-    return {
-        "observables": n,
-        "differ": differ,
-        "differ_by_chance_95": chance,
-        "differ_familywise_95": familywise,
-        "consistent": bool(n > 0 and differ <= chance and familywise == 0),
-    }
-
-
-def _paired_z(
-    test: np.ndarray, reference: np.ndarray, value: float, ref_value: float, resolution: float = 0.0
-) -> float:
-    """Deviation in units of the spread of the paired bootstrap differences (same piles drawn).
-
-    A difference within ``resolution`` is no difference: discharged twice, a pile that hardly
-    flows settles to heights a round-off apart, and the paired spread of such a pair is as small,
-    so without a floor a 1e-6 d shift would count as many standard errors."""
-    diff = test - reference
-    diff = diff[np.isfinite(diff)]
-    if abs(value - ref_value) <= resolution or (not np.isfinite(value) and not np.isfinite(ref_value)):
-        return 0.0
-    if diff.size < 20 or not np.isfinite(value - ref_value):
-        return np.nan
-    se = float(np.std(diff, ddof=1))
-    return (value - ref_value) / se if se > 0 else np.inf
-
-
-def _paired_statistics(d: pd.DataFrame, length: float, picks: np.ndarray, replicates: int, seed: int, model, window):
-    """One step's height table (sorted by w), its sigma_h/L replicates, the replicates of <h>/L on
-    ``picks``, and the peak fit with its bootstrap centres."""
-    table, sigma_reps, c = statistics.critical_width_of(d, length, replicates, seed, model, window)
-    _, _, h = statistics.height_matrix(d, length)
-    return table, sigma_reps, np.nanmean(h[picks], axis=1), c
-
-
 def discharge_dt_observables(
     piles_per_length: dict[float, int],
     widths,
@@ -382,13 +260,13 @@ def discharge_dt_observables(
         bank = [deposit(length, seed, bank_params, pile_id=k) for k in range(piles)]
         runs = {}
         for s in dt_safeties:
-            d, cpu, error = _discharge_bank(bank, widths, None, dataclasses.replace(protocol, dt_safety=s))
+            d, cpu, error = discharge_bank(bank, widths, None, dataclasses.replace(protocol, dt_safety=s))
             runs[s] = (d, cpu / max(len(d), 1), error)
         ref_d = runs[dt_safeties[0]][0]
         picks = statistics.length_picks(piles, replicates, seed, length)
         # each step's statistics once, the reference's included (the same piles drawn in every replicate)
         stats = {
-            s: _paired_statistics(d, length, picks, replicates, seed, model, window)
+            s: paired_statistics(d, length, picks, replicates, seed, model, window)
             for s, (d, _, error) in runs.items()
             if s == dt_safeties[0] or not (error or d.empty or len(d) != len(ref_d))
         }
@@ -422,7 +300,7 @@ def discharge_dt_observables(
 
 def _paired_discharge_rows(base: dict, stats, ref_stats, d: pd.DataFrame, ref_d: pd.DataFrame, is_reference: bool):
     """The discharge observables of one setting against the reference's, on the same piles
-    (:func:`_paired_statistics` of each): <h>/L, sigma_h/L and w_c by the paired bootstrap z,
+    (:func:`paired_statistics` of each): <h>/L, sigma_h/L and w_c by the paired bootstrap z,
     F(s) by a two-sample KS test with the share of identical s."""
     table, reps, mean_b, c = stats
     ref_table, ref_reps, ref_mean_b, ref_c = ref_stats
@@ -434,7 +312,7 @@ def _paired_discharge_rows(base: dict, stats, ref_stats, d: pd.DataFrame, ref_d:
             ("mean_h_over_L", row.mean_h_over_L, ref.mean_h_over_L, mean_b[:, k], ref_mean_b[:, k]),
             ("sigma_h_over_L", row.sigma_h_over_L, ref.sigma_h_over_L, reps[:, k], ref_reps[:, k]),
         ):
-            z = _paired_z(rep, ref_rep, value, ref_value, resolution)
+            z = paired_z(rep, ref_rep, value, ref_value, resolution)
             rows.append(
                 {
                     **base,
@@ -469,7 +347,7 @@ def _paired_discharge_rows(base: dict, stats, ref_stats, d: pd.DataFrame, ref_d:
     # well, which the paired bootstrap spread already carries
     value = c.fit.centre if c.fit.ok else np.nan
     ref_value = ref_c.fit.centre if ref_c.fit.ok else np.nan
-    z = _paired_z(c.centres, ref_c.centres, value, ref_value)
+    z = paired_z(c.centres, ref_c.centres, value, ref_value)
     rows.append(
         {
             **base,
@@ -574,14 +452,14 @@ def _deposition_dt_observables(
             hs = np.array([centre_height(p.grains["x"], p.grains["y"], p.grains["d"]) / length for p in bank])
             d, cpu_dis = pd.DataFrame(), 0.0
             if widths is not None and not error:
-                d, cpu_dis, error = _discharge_bank(bank, widths, None, discharge_protocol)
+                d, cpu_dis, error = discharge_bank(bank, widths, None, discharge_protocol)
             per[s] = (ns, hs, d, cpu, cpu_dis / max(len(d), 1), error)
         picks = statistics.length_picks(piles, replicates, seed, length)
         ref_n, ref_h, ref_d = per[steps[0]][:3]
         stats = {}
         if widths is not None:
             stats = {
-                s: _paired_statistics(r[2], length, picks, replicates, seed, fits.PEAK_MODEL, fits.PEAK_WINDOW)
+                s: paired_statistics(r[2], length, picks, replicates, seed, fits.PEAK_MODEL, fits.PEAK_WINDOW)
                 for s, r in per.items()
                 if s == steps[0] or not (r[5] or len(r[2]) != len(ref_d))
             }
@@ -640,7 +518,7 @@ def _paired_bank_rows(base: dict, ns, hs, ref_n, ref_h, picks, is_reference: boo
         ("N", ns, ref_n, 0.0),
         ("mean_h_over_L", hs, ref_h, resolution),
     ):
-        z = _paired_z(a[picks].mean(axis=1), b[picks].mean(axis=1), float(a.mean()), float(b.mean()), res)
+        z = paired_z(a[picks].mean(axis=1), b[picks].mean(axis=1), float(a.mean()), float(b.mean()), res)
         rows.append(
             {
                 **base,
@@ -652,7 +530,7 @@ def _paired_bank_rows(base: dict, ns, hs, ref_n, ref_h, picks, is_reference: boo
             }
         )
     a_sd, b_sd = hs[picks].std(axis=1, ddof=1), ref_h[picks].std(axis=1, ddof=1)
-    z = _paired_z(a_sd, b_sd, float(hs.std(ddof=1)), float(ref_h.std(ddof=1)), resolution)
+    z = paired_z(a_sd, b_sd, float(hs.std(ddof=1)), float(ref_h.std(ddof=1)), resolution)
     rows.append(
         {
             **base,

@@ -23,7 +23,8 @@ from ..analysis import fits, statistics
 from ..deposition import DepositionProtocol, deposit
 from ..discharge import DischargeProtocol, centre_height
 from ..params import Params
-from .dt_observables import _discharge_bank, _paired_statistics, difference_counts, paired_bank_and_discharge_rows
+from .compare import difference_counts, discharge_bank, paired_statistics
+from .dt_observables import paired_bank_and_discharge_rows
 
 
 def rain_stop_observables(
@@ -57,13 +58,13 @@ def rain_stop_observables(
             cpu_pile = (time.process_time() - t0) / piles
             ns = np.array([p.n for p in bank], float)
             hs = np.array([centre_height(p.grains["x"], p.grains["y"], p.grains["d"]) / length for p in bank])
-            d, cpu, error = _discharge_bank(bank, widths, None, protocol)
+            d, cpu, error = discharge_bank(bank, widths, None, protocol)
             if error:
                 raise RuntimeError(f"rain stop study L={length:g} window={v}: {error}")
             layers = float(np.mean([p.meta["layers"] for p in bank]))
             runs[v] = (ns, hs, d, cpu / max(len(d), 1), cpu_pile, layers)
         picks = statistics.length_picks(piles, replicates, seed, length)
-        stats = {v: _paired_statistics(r[2], length, picks, replicates, seed, model, window) for v, r in runs.items()}
+        stats = {v: paired_statistics(r[2], length, picks, replicates, seed, model, window) for v, r in runs.items()}
         ref_n, ref_h, ref_d = runs[reference][:3]
         for v, (ns, hs, d, per_discharge, cpu_pile, layers) in runs.items():
             base = {

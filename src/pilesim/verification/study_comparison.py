@@ -14,7 +14,7 @@ the figures' own numbers, read from two ``results/`` directories of the same con
 
 Each deviation is z = difference / combined error (treating the two studies as independent, which
 is conservative where they share piles' seeds), and the verdict counts them as the time-step study
-does (:func:`pilesim.verification.dt_observables.difference_counts`): how many differ at 95 % each,
+does (:func:`pilesim.verification.compare.difference_counts`): how many differ at 95 % each,
 how many would by chance, and how many at family-wise 95 % (Holm). Those counts take the
 observables as independent, and the observables of one L are not: they share its piles, so a bank
 whose N lies off its mean moves the heights where the outlet clogs and the avalanche sizes where it
@@ -48,7 +48,7 @@ from scipy.stats import ks_2samp, norm
 
 from ..analysis.statistics import sd_standard_error
 from ..io import read_json, read_table
-from .dt_observables import Z95, deviation, difference_counts
+from .compare import Z95, deviation, difference_counts
 
 
 def _row(observable: str, length: float, w: float, a: float, ea: float, b: float, eb: float) -> dict:
