@@ -57,3 +57,129 @@ def test_ruff_is_clean(args):
         [_tool("ruff"), *args, "src", "tests", "workflow/scripts"], cwd=REPO, capture_output=True, text=True
     )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-1000:]
+
+
+#: a named tuple's public methods, spelled with one underscore so as not to clash with its fields
+NAMEDTUPLE_API = {"_fields", "_replace", "_asdict", "_make", "_field_defaults"}
+
+
+def private_names_imported_across_modules(root: Path) -> list[str]:
+    """Every ``from m import _name``, and every ``x._name`` where x was imported from the package (a
+    module, a class), under ``root``: a private name used outside the module that defines it."""
+    import ast
+
+    found = []
+    for path in sorted(root.rglob("*.py")):
+        tree = ast.parse(path.read_text())
+        imported = set()  # names bound by an import from the package (modules, classes, functions)
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom):
+                internal = node.level > 0 or (node.module or "").startswith("pilesim")
+                for alias in node.names:
+                    if internal and alias.name.startswith("_") and not alias.name.startswith("__"):
+                        found.append(f"{path.relative_to(root)}: from {node.module or '.'} import {alias.name}")
+                    if internal:
+                        imported.add(alias.asname or alias.name)
+            elif isinstance(node, ast.Import):
+                imported.update(a.asname or a.name for a in node.names if a.name.startswith("pilesim"))
+        for node in ast.walk(tree):
+            if (
+                isinstance(node, ast.Attribute)
+                and isinstance(node.value, ast.Name)
+                and node.value.id in imported
+                and node.attr.startswith("_")
+                and not node.attr.startswith("__")
+                and node.attr not in NAMEDTUPLE_API
+            ):
+                found.append(f"{path.relative_to(root)}: {node.value.id}.{node.attr}")
+    return found
+
+
+def test_no_private_name_is_used_outside_its_module():
+    assert private_names_imported_across_modules(REPO / "src" / "pilesim") == []
+
+
+def test_the_private_name_check_can_fail(tmp_path):
+    pkg = tmp_path / "pkg"
+    pkg.mkdir()
+    (pkg / "a.py").write_text("from .b import _helper\nfrom . import fits\nx = fits._centres\n")
+    assert private_names_imported_across_modules(pkg) == ["a.py: from b import _helper", "a.py: fits._centres"]
+
+
+def test_each_rule_file_calls_the_adapters_of_its_own_module():
+    """workflow/rules/<stage>.smk runs scripts that call pilesim.pipeline.<stage> only."""
+    import re
+
+    from pilesim import pipeline
+
+    wrong = []
+    for smk in sorted((REPO / "workflow" / "rules").glob("*.smk")):
+        for script in re.findall(r'"\.\./scripts/(\w+)\.py"', smk.read_text()):
+            for name in re.findall(r"pipeline\.(\w+)\(", (REPO / "workflow" / "scripts" / f"{script}.py").read_text()):
+                module = getattr(pipeline, name).__module__
+                if name != "logged" and module != f"pilesim.pipeline.{smk.stem}":
+                    wrong.append(f"{smk.name} -> {script}.py -> {module}.{name}")
+    assert wrong == []
+
+
+def test_the_scripts_pass_every_value_by_name():
+    """A script calls its adapter with keywords only, so a new parameter cannot shift the others."""
+    import ast
+
+    positional = []
+    for script in sorted((REPO / "workflow" / "scripts").glob("*.py")):
+        for node in ast.walk(ast.parse(script.read_text())):
+            if (
+                isinstance(node, ast.Call)
+                and isinstance(node.func, ast.Attribute)
+                and getattr(node.func.value, "id", "") == "pipeline"
+                and node.func.attr != "logged"
+                and node.args
+            ):
+                positional.append(f"{script.name}: pipeline.{node.func.attr}")
+    assert positional == []
+
+
+#: modules over 400 lines and functions over 80 (kernels: 120) that predate the limits, at their
+#: size when the limits came in: none may grow, and each leaves this list when it is split
+OVERSIZE = {
+    "config.py": 436,
+    "cost.py": 401,
+    "simulation.py": 575,
+    "verification/dt_observables.py": 556,
+    "bench/command.py:main": 95,
+    "beyond.py:findings": 81,
+    "config.py:check_config": 117,
+    "core/forces.py:compute_forces": 156,
+    "cost.py:predict": 116,
+    "deposition.py:deposit": 102,
+    "verification/extreme_cases.py:extreme_cases": 125,
+    "verification/leaves_out.py:leaves_out": 176,
+    "verification/work_precision.py:work_precision": 98,
+}
+
+
+def oversize(root: Path) -> dict[str, int]:
+    """Modules over 400 lines and functions over 80 lines (120 in core/) under ``root``."""
+    import ast
+
+    found = {}
+    for path in sorted(root.rglob("*.py")):
+        name = path.relative_to(root).as_posix()
+        text = path.read_text()
+        if len(text.splitlines()) > 400:
+            found[name] = len(text.splitlines())
+        limit = 120 if name.startswith("core/") else 80
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, ast.FunctionDef) and node.end_lineno - node.lineno + 1 > limit:
+                found[f"{name}:{node.name}"] = node.end_lineno - node.lineno + 1
+    return found
+
+
+def test_no_module_or_function_outgrows_the_limits():
+    found = oversize(REPO / "src" / "pilesim")
+    new = {k: v for k, v in found.items() if k not in OVERSIZE}
+    grown = {k: (OVERSIZE[k], v) for k, v in found.items() if k in OVERSIZE and v > OVERSIZE[k]}
+    assert new == {} and grown == {}
+    # a split one leaves the list (so that the list says what is still to split)
+    assert set(OVERSIZE) <= set(found), sorted(set(OVERSIZE) - set(found))

@@ -13,11 +13,13 @@ A discharge frame is taken at every equilibrium check of the run (the hook of
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from .arch import blocking_arch
 from .discharge import DischargeProtocol, discharge
@@ -259,3 +261,61 @@ def write_frames(frames: list[Frame], path: str | Path) -> list[str]:
             written.append(str(target))
         return written
     raise ValueError(f"{path}: choose a .dump (LAMMPS, OVITO) or a .vtp (VTK, ParaView) file name")
+
+
+# ---------------------------------------------------------------------- Fig. 1's pictures
+def contact_segments(frame) -> pd.DataFrame:
+    """The open contacts of a frame as segments between the centres (floor: to the floor disk),
+    with their normal and tangential forces: what a force-chain drawing needs."""
+    c = frame.contacts
+    i, j, k = c["pair_i"], c["pair_j"], c["floor_i"]
+    site_x = Floor(frame.length, frame.hole_width, frame.floor_d).site_x()[np.asarray(c["floor_site"], np.int64)]
+    return pd.DataFrame(
+        {
+            "x0": np.concatenate([frame.x[i], frame.x[k]]),
+            "y0": np.concatenate([frame.y[i], frame.y[k]]),
+            "x1": np.concatenate([frame.x[j], site_x]),
+            "y1": np.concatenate([frame.y[j], np.zeros(k.size)]),
+            "fn": np.concatenate([c["pair_fn"], c["floor_fn"]]),
+            "ft": np.concatenate([c["pair_ft"], c["floor_ft"]]),
+            "floor": np.concatenate([np.zeros(i.size, bool), np.ones(k.size, bool)]),
+        }
+    )
+
+
+def snapshot(pile, w: float, params: Params, protocol: DischargeProtocol) -> tuple[pd.DataFrame, pd.DataFrame, str]:
+    """A discharge whose final grains and arch are kept (Fig. 1), its contact forces (force
+    chains), and how it ended: "clog" (a blocking arch, grains over the centre), "collapse"
+    (nothing left on x = 0) or "stopped" (grains over the centre, no arch found)."""
+    pile_id = pile.pile_id
+    final = {}
+    r = discharge(
+        pile,
+        w,
+        params,
+        dataclasses.replace(protocol, detect_arch=True),
+        on_check=lambda sim, floor: final.update(sim=sim, floor=floor),  # the same scene, to its end
+    )
+    contacts = contact_segments(frame_of(final["sim"], final["floor"], with_arch=False))
+    outcome = "collapse" if r.centre_height == 0.0 else ("clog" if r.arch is not None else "stopped")
+    g = r.grains.copy()
+    g["in_arch"] = g["grain"].isin(r.arch if r.arch is not None else [])
+    g.attrs = {}
+    df = g.assign(w=w, avalanche_size=r.avalanche_size, centre_height=r.centre_height, pile_id=pile_id)
+    if df.empty:
+        df = pd.DataFrame(
+            [
+                {
+                    "grain": -1,
+                    "x": np.nan,
+                    "y": np.nan,
+                    "d": np.nan,
+                    "in_arch": False,
+                    "w": w,
+                    "avalanche_size": r.avalanche_size,
+                    "centre_height": r.centre_height,
+                    "pile_id": pile_id,
+                }
+            ]
+        )
+    return df, contacts, outcome

@@ -3,4 +3,12 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
-    pipeline.beyond_analysis(dict(p.studies), p.replicates, p.confidence, p.seed, dict(p.out), dict(p.figures), p.style)
+    pipeline.beyond_analysis(
+        studies=dict(p.studies),
+        replicates=p.replicates,
+        confidence=p.confidence,
+        seed=p.seed,
+        out=dict(p.out),
+        figures=dict(p.figures),
+        style=p.style,
+    )

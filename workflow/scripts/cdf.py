@@ -2,4 +2,4 @@
 from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
-    pipeline.cdf(list(snakemake.input), snakemake.output[0])
+    pipeline.cdf(discharges=list(snakemake.input), out=snakemake.output[0])

@@ -2,4 +2,6 @@
 from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
-    pipeline.collapse_probability(snakemake.input[0], list(snakemake.output), snakemake.params.style)
+    pipeline.collapse_probability(
+        regime_table=snakemake.input[0], outputs=list(snakemake.output), style=snakemake.params.style
+    )

@@ -2,4 +2,4 @@
 from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
-    pipeline.compile_kernels(snakemake.output[0], machine_out=snakemake.output.machine)
+    pipeline.compile_kernels(out=snakemake.output[0], machine_out=snakemake.output.machine)

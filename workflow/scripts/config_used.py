@@ -2,4 +2,4 @@
 from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
-    pipeline.config_used(snakemake.params.config, snakemake.output[0])
+    pipeline.config_used(resolved=snakemake.params.config, out=snakemake.output[0])

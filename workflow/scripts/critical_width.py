@@ -3,5 +3,8 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     pipeline.critical_width(
-        snakemake.input.table, snakemake.input.replicates, snakemake.params.confidence, snakemake.output[0]
+        peak_table=snakemake.input.table,
+        replicates_table=snakemake.input.replicates,
+        confidence=snakemake.params.confidence,
+        out=snakemake.output[0],
     )

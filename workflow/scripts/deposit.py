@@ -4,5 +4,11 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
     pipeline.deposit_chunk(
-        p.length, p.seed, p.pile_ids, p.physics, p.protocol, snakemake.output.bank, snakemake.output.timing
+        length=p.length,
+        seed=p.seed,
+        pile_ids=p.pile_ids,
+        physics=p.physics,
+        protocol=p.protocol,
+        out=snakemake.output.bank,
+        timing_out=snakemake.output.timing,
     )

@@ -4,5 +4,10 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
     pipeline.discharge_chunk(
-        snakemake.input.bank, p.w, p.physics, p.protocol, snakemake.output.table, snakemake.output.timing
+        bank=snakemake.input.bank,
+        w=p.w,
+        physics=p.physics,
+        protocol=p.protocol,
+        out=snakemake.output.table,
+        timing_out=snakemake.output.timing,
     )

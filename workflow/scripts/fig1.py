@@ -3,4 +3,10 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     p, i = snakemake.params, snakemake.input
-    pipeline.fig1(list(i.banks), i.choice, list(i.snapshots), list(snakemake.output), p.style)
+    pipeline.fig1(
+        banks=list(i.banks),
+        choice=i.choice,
+        snapshot_tables=list(i.snapshots),
+        outputs=list(snakemake.output),
+        style=p.style,
+    )

@@ -3,4 +3,11 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     p, i = snakemake.params, snakemake.input
-    pipeline.fig1_forces(list(i.banks), i.choice, list(i.contacts), p.widths, list(snakemake.output), p.style)
+    pipeline.fig1_forces(
+        banks=list(i.banks),
+        choice=i.choice,
+        contact_tables=list(i.contacts),
+        widths=p.widths,
+        outputs=list(snakemake.output),
+        style=p.style,
+    )

@@ -4,14 +4,14 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p, o = snakemake.params, snakemake.output
     pipeline.fig1_pile(
-        list(snakemake.input.banks),
-        p.pile_id,
-        p.candidates,
-        p.widths,
-        p.outcomes,
-        p.physics,
-        p.protocol,
-        o.choice,
-        list(o.grains),
-        list(o.contacts),
+        banks=list(snakemake.input.banks),
+        pile_id=p.pile_id,
+        candidates=p.candidates,
+        widths=p.widths,
+        outcomes=p.outcomes,
+        physics=p.physics,
+        protocol=p.protocol,
+        out=o.choice,
+        grain_outs=list(o.grains),
+        contact_outs=list(o.contacts),
     )

@@ -3,4 +3,11 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     p, i = snakemake.params, snakemake.input
-    pipeline.fig2(i.cdf, i.regimes, p.length, p.widths, list(snakemake.output), p.style)
+    pipeline.fig2(
+        cdf_table=i.cdf,
+        regime_table=i.regimes,
+        length=p.length,
+        widths=p.widths,
+        outputs=list(snakemake.output),
+        style=p.style,
+    )

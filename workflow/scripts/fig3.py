@@ -2,4 +2,4 @@
 from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
-    pipeline.fig3(snakemake.input[0], list(snakemake.output), snakemake.params.style)
+    pipeline.fig3(height_table=snakemake.input[0], outputs=list(snakemake.output), style=snakemake.params.style)

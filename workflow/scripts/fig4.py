@@ -3,4 +3,6 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     i = snakemake.input
-    pipeline.fig4(i.heights, i.peaks, list(snakemake.output), snakemake.params.style)
+    pipeline.fig4(
+        height_table=i.heights, peak_table=i.peaks, outputs=list(snakemake.output), style=snakemake.params.style
+    )

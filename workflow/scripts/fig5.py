@@ -3,4 +3,6 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     i = snakemake.input
-    pipeline.fig5(i.peaks, i.critical, list(snakemake.output), snakemake.params.style)
+    pipeline.fig5(
+        peak_table=i.peaks, critical_json=i.critical, outputs=list(snakemake.output), style=snakemake.params.style
+    )

@@ -4,5 +4,10 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
     pipeline.heights(
-        list(snakemake.input), p.replicates, p.confidence, p.seed, snakemake.output.table, snakemake.output.replicates
+        discharges=list(snakemake.input),
+        replicates=p.replicates,
+        confidence=p.confidence,
+        seed=p.seed,
+        out=snakemake.output.table,
+        out_reps=snakemake.output.replicates,
     )

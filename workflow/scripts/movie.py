@@ -3,4 +3,11 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
-    pipeline.movie(snakemake.input.bank, p.pile_id, p.w, p.physics, p.protocol, snakemake.output[0])
+    pipeline.movie(
+        bank=snakemake.input.bank,
+        pile_id=p.pile_id,
+        w=p.w,
+        physics=p.physics,
+        protocol=p.protocol,
+        out=snakemake.output[0],
+    )

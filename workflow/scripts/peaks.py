@@ -4,14 +4,14 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
     pipeline.peaks(
-        snakemake.input.table,
-        snakemake.input.replicates,
-        p.model,
-        p.window,
-        p.confidence,
-        snakemake.output.table,
-        snakemake.output.replicates,
-        snakemake.threads,
-        p.error_scale,
-        p.weights,
+        height_table=snakemake.input.table,
+        replicates_table=snakemake.input.replicates,
+        model=p.model,
+        window=p.window,
+        confidence=p.confidence,
+        out=snakemake.output.table,
+        out_reps=snakemake.output.replicates,
+        workers=snakemake.threads,
+        error_scale=p.error_scale,
+        weights=p.weights,
     )

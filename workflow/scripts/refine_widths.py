@@ -3,4 +3,4 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     coarse = {length: list(snakemake.input[f"L{length}"]) for length in snakemake.params.lengths}
-    pipeline.refine_widths(coarse, snakemake.params.widths, list(snakemake.output))
+    pipeline.refine_widths(coarse=coarse, widths=snakemake.params.widths, outs=list(snakemake.output))

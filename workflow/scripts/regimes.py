@@ -3,4 +3,11 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     p, o = snakemake.params, snakemake.output
-    pipeline.regimes(list(snakemake.input), p.replicates, p.confidence, p.seed, o.table, o.boundaries)
+    pipeline.regimes(
+        discharges=list(snakemake.input),
+        replicates=p.replicates,
+        confidence=p.confidence,
+        seed=p.seed,
+        out=o.table,
+        out_boundaries=o.boundaries,
+    )

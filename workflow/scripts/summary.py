@@ -3,4 +3,10 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     i = snakemake.input
-    pipeline.summary(list(i.banks), i.peaks, i.critical, snakemake.output.csv, snakemake.output.md)
+    pipeline.summary(
+        bank_tables=list(i.banks),
+        peak_table=i.peaks,
+        critical_json=i.critical,
+        out_csv=snakemake.output.csv,
+        out_md=snakemake.output.md,
+    )

@@ -4,5 +4,10 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     o, p = snakemake.output, snakemake.params
     pipeline.verification_critical_width_scatter(
-        list(snakemake.input), p.replicates, p.statistics, o.table, o.summary, snakemake.threads
+        banks=list(snakemake.input),
+        replicates=p.replicates,
+        statistics=p.statistics,
+        out=o.table,
+        summary_out=o.summary,
+        workers=snakemake.threads,
     )

@@ -4,12 +4,12 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
     pipeline.verification_critical_width_scatter_bank(
-        p.length,
-        p.piles,
-        p.seed,
-        p.widths,
-        p.physics,
-        p.deposition,
-        p.protocol,
-        snakemake.output[0],
+        length=p.length,
+        piles=p.piles,
+        seed=p.seed,
+        widths=p.widths,
+        physics=p.physics,
+        deposition=p.deposition,
+        protocol=p.protocol,
+        out=snakemake.output[0],
     )

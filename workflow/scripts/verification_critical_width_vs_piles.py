@@ -4,11 +4,11 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p, i = snakemake.params, snakemake.input
     pipeline.verification_critical_width_vs_piles(
-        list(i.discharges),
-        list(i.deposit_times),
-        list(i.discharge_times),
-        p.model,
-        p.window,
-        p.seed,
-        snakemake.output[0],
+        discharges=list(i.discharges),
+        deposit_times=list(i.deposit_times),
+        discharge_times=list(i.discharge_times),
+        model=p.model,
+        window=p.window,
+        seed=p.seed,
+        out=snakemake.output[0],
     )

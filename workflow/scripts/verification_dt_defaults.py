@@ -3,4 +3,4 @@ from pilesim import pipeline
 
 o = snakemake.output
 with pipeline.logged(snakemake.log[0]):
-    pipeline.verification_dt_defaults(list(snakemake.input), o.table, o.verdict)
+    pipeline.verification_dt_defaults(tables=list(snakemake.input), out=o.table, verdict_out=o.verdict)

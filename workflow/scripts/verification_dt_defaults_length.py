@@ -4,14 +4,14 @@ from pilesim import pipeline
 p = snakemake.params
 with pipeline.logged(snakemake.log[0]):
     pipeline.verification_dt_defaults_length(
-        p.length,
-        p.piles,
-        p.widths,
-        p.reference,
-        p.seed,
-        p.replicates,
-        p.physics,
-        p.deposition,
-        p.protocol,
-        snakemake.output[0],
+        length=p.length,
+        piles=p.piles,
+        widths=p.widths,
+        reference_safety=p.reference,
+        seed=p.seed,
+        replicates=p.replicates,
+        physics=p.physics,
+        deposition=p.deposition,
+        protocol=p.protocol,
+        out=snakemake.output[0],
     )

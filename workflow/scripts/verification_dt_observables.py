@@ -3,4 +3,6 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     o = snakemake.output
-    pipeline.verification_dt_observables(list(snakemake.input), o.table, o.verdict, list(o.figure))
+    pipeline.verification_dt_observables(
+        tables=list(snakemake.input), out=o.table, verdict_out=o.verdict, figure_outputs=list(o.figure)
+    )

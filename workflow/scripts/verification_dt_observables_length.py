@@ -4,5 +4,12 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
     pipeline.verification_dt_observables_length(
-        p.length, p.piles, p.widths, p.dt_safeties, p.seed, p.replicates, p.protocol, snakemake.output[0]
+        length=p.length,
+        piles=p.piles,
+        widths=p.widths,
+        dt_safeties=p.dt_safeties,
+        seed=p.seed,
+        replicates=p.replicates,
+        protocol=p.protocol,
+        out=snakemake.output[0],
     )

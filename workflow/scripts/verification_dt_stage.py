@@ -3,4 +3,10 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     o = snakemake.output
-    pipeline.verification_dt_stage(snakemake.wildcards.stage, list(snakemake.input), o.table, o.verdict, list(o.figure))
+    pipeline.verification_dt_stage(
+        stage=snakemake.wildcards.stage,
+        tables=list(snakemake.input),
+        out=o.table,
+        verdict_out=o.verdict,
+        figures=list(o.figure),
+    )

@@ -4,15 +4,15 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
     pipeline.verification_dt_stage_length(
-        snakemake.wildcards.stage,
-        p.length,
-        p.piles,
-        p.widths,
-        p.dt_safeties,
-        p.seed,
-        p.replicates,
-        p.physics,
-        p.deposition,
-        p.protocol,
-        snakemake.output[0],
+        stage=snakemake.wildcards.stage,
+        length=p.length,
+        piles=p.piles,
+        widths=p.widths,
+        dt_safeties=p.dt_safeties,
+        seed=p.seed,
+        replicates=p.replicates,
+        physics=p.physics,
+        deposition=p.deposition,
+        protocol=p.protocol,
+        out=snakemake.output[0],
     )

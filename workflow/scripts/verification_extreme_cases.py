@@ -2,4 +2,4 @@
 from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
-    pipeline.verification_extreme_cases(snakemake.output[0])
+    pipeline.verification_extreme_cases(out=snakemake.output[0])

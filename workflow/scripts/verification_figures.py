@@ -3,4 +3,6 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     i = snakemake.input
-    pipeline.verification_figures(i.work_precision, i.statistical, i.piles, list(snakemake.output))
+    pipeline.verification_figures(
+        work_precision=i.work_precision, statistical=i.statistical, piles=i.piles, outputs=list(snakemake.output)
+    )

@@ -3,4 +3,6 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     o = snakemake.output
-    pipeline.verification_rain_stop(list(snakemake.input), o.table, o.summary, list(o.figure))
+    pipeline.verification_rain_stop(
+        tables=list(snakemake.input), out=o.table, summary_out=o.summary, figures=list(o.figure)
+    )

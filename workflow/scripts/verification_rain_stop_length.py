@@ -4,14 +4,14 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
     pipeline.verification_rain_stop_length(
-        p.length,
-        p.piles,
-        p.widths,
-        p.windows,
-        p.seed,
-        p.replicates,
-        p.physics,
-        p.deposition,
-        p.protocol,
-        snakemake.output[0],
+        length=p.length,
+        piles=p.piles,
+        widths=p.widths,
+        windows=p.windows,
+        seed=p.seed,
+        replicates=p.replicates,
+        physics=p.physics,
+        deposition=p.deposition,
+        protocol=p.protocol,
+        out=snakemake.output[0],
     )

@@ -2,4 +2,6 @@
 from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
-    pipeline.verification_refinement(list(snakemake.input), snakemake.output.csv, snakemake.output.md)
+    pipeline.verification_refinement(
+        tables=list(snakemake.input), out_csv=snakemake.output.csv, out_md=snakemake.output.md
+    )

@@ -4,5 +4,13 @@ from pilesim import pipeline
 p = snakemake.params
 with pipeline.logged(snakemake.log[0]):
     pipeline.verification_refinement_length(
-        p.length, p.piles, p.grids, p.seed, p.replicates, p.confidence, p.protocol, p.statistics, snakemake.output[0]
+        length=p.length,
+        piles=p.piles,
+        grids=p.grids,
+        seed=p.seed,
+        replicates=p.replicates,
+        confidence=p.confidence,
+        protocol=p.protocol,
+        statistics=p.statistics,
+        out=snakemake.output[0],
     )

@@ -4,5 +4,14 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p, o = snakemake.params, snakemake.output
     pipeline.verification_stop_rule(
-        p.lengths, p.widths, p.piles, p.margins, p.creep, p.seed, p.protocol, o.table, o.summary, o.bound
+        lengths=p.lengths,
+        widths=p.widths,
+        piles=p.piles,
+        margins=p.margins,
+        creep=p.creep,
+        seed=p.seed,
+        protocol=p.protocol,
+        out=o.table,
+        summary_out=o.summary,
+        bound_out=o.bound,
     )

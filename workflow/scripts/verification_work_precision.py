@@ -2,4 +2,4 @@
 from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
-    pipeline.verification_work_precision(snakemake.output[0])
+    pipeline.verification_work_precision(out=snakemake.output[0])

@@ -1,0 +1,5 @@
+"""``python -m pilesim.bench``."""
+
+from .command import main
+
+raise SystemExit(main())

@@ -1,0 +1,395 @@
+"""The verification studies: one function per rule of workflow/rules/verification.smk."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from pathlib import Path
+
+import pandas as pd
+
+from ..config import make_deposition, make_discharge, make_params
+from ..io import (
+    fixture_path,
+    read_pile,
+    read_tables,
+    write_csv,
+    write_table,
+    write_text,
+)
+
+log = logging.getLogger("pilesim")
+
+
+def _verification_table(name: str, table: pd.DataFrame, out: str) -> None:
+    log.info("%s: %d rows\n%s", name, len(table), table.to_string())
+    write_csv(table, out)
+
+
+def verification_work_precision(out: str) -> None:
+    from ..verification import work_precision
+
+    _verification_table("work_precision", work_precision(), out)
+
+
+def verification_critical_width_scatter_bank(
+    length: float,
+    piles: int,
+    seed: int,
+    widths: dict,
+    physics: dict,
+    deposition: dict,
+    protocol: dict,
+    out: str,
+) -> None:
+    """One independent bank of the scatter study, discharged at every width of the configuration's
+    ``widths`` ({min, max, step, refine}) and at those its refinement adds: its discharge rows."""
+    from ..analysis.refinement import width_grid
+    from ..verification.critical_width_scatter import bank_discharges
+
+    d = bank_discharges(
+        float(length),
+        int(piles),
+        int(seed),
+        width_grid(widths),
+        make_params(physics),
+        make_deposition(deposition),
+        make_discharge(protocol),
+        widths,
+    )
+    log.info("critical_width_scatter L=%g seed=%d: %d discharges", length, seed, len(d))
+    write_table(d, out)
+
+
+def _bank_critical_width(path: str, replicates: int, statistics: dict) -> dict:
+    from ..verification.critical_width_scatter import critical_width_of_bank
+
+    return critical_width_of_bank(
+        read_tables([path]), int(replicates), statistics["peak"], statistics["peak_window"], statistics["peak_weights"]
+    )
+
+
+def verification_critical_width_scatter(
+    banks: Sequence[str], replicates: int, statistics: dict, out: str, summary_out: str, workers: int = 1
+) -> None:
+    """Each bank's w_c with its bootstrap error (as the statistics stage reads a bank), and their scatter
+    against those errors, as they are and widened by ``statistics.w_c_error_scale``. The w_c are read
+    here, from the stored discharges, so a change of the estimator reruns this step alone; the banks
+    on ``workers`` processes (each bank's w_c depends on that bank alone: the same for any count)."""
+    from ..verification.critical_width_scatter import scatter_summary
+
+    if workers <= 1:
+        rows = [_bank_critical_width(path, replicates, statistics) for path in banks]
+    else:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            rows = list(pool.map(_bank_critical_width, banks, [replicates] * len(banks), [statistics] * len(banks)))
+    table = pd.DataFrame(rows).sort_values(["L", "seed"], ignore_index=True)
+    _verification_table("critical_width_scatter", table, out)
+    summary = scatter_summary(table, statistics["w_c_error_scale"])
+    _verification_table("critical_width_scatter_summary", summary, summary_out)
+
+
+def verification_statistical_accuracy(length: float, piles: int, widths: Sequence[float], seed: int, out: str) -> None:
+    from ..verification import statistical_accuracy
+
+    _verification_table("statistical_accuracy", statistical_accuracy(float(length), int(piles), widths, int(seed)), out)
+
+
+def verification_critical_width_vs_piles(
+    discharges: Sequence[str],
+    deposit_times: Sequence[str],
+    discharge_times: Sequence[str],
+    model: str,
+    window: float | None,
+    seed: int,
+    out: str,
+) -> None:
+    from ..verification import critical_width_vs_piles
+
+    table = critical_width_vs_piles(
+        read_tables(discharges),
+        read_tables(deposit_times),
+        read_tables(discharge_times),
+        model=model,
+        window=window,
+        seed=int(seed),
+    )
+    _verification_table("critical_width_vs_piles", table, out)
+
+
+def verification_stability(kns: Sequence[float], ratios: Sequence[float], out: str) -> None:
+    from ..verification import stability
+
+    _verification_table("stability", stability(kns, ratios), out)
+
+
+def verification_extreme_cases(out: str) -> None:
+    from ..verification import extreme_cases
+
+    _verification_table("extreme_cases", extreme_cases(), out)
+
+
+def verification_leaves_out(steps: int, free_fall_length: float, seeds: int, out: str) -> None:
+    from ..verification import leaves_out
+
+    table = leaves_out(
+        read_pile(fixture_path()), steps=int(steps), length_free_fall=float(free_fall_length), seeds=int(seeds)
+    )
+    _verification_table("leaves_out", table, out)
+
+
+def verification_stop_rule(
+    lengths: Sequence[float],
+    widths: Sequence[float],
+    piles: int,
+    margins: Sequence[float],
+    creep: Sequence[float],
+    seed: int,
+    protocol: dict,
+    out: str,
+    summary_out: str,
+    bound_out: str,
+) -> None:
+    from ..verification.stop_rule import bound_by_length, stop_rule_study, summary
+
+    table = stop_rule_study(
+        lengths, widths, int(piles), int(seed), tuple(margins), make_discharge(protocol), tuple(creep)
+    )
+    write_csv(table, out)
+    _verification_table("stop_rule_summary", summary(table), summary_out)
+    _verification_table("stop_rule_bound", bound_by_length(table), bound_out)
+
+
+def verification_dt_observables_length(
+    length: float,
+    piles: int,
+    widths: Sequence[float],
+    dt_safeties: Sequence[float],
+    seed: int,
+    replicates: int,
+    protocol: dict,
+    out: str,
+) -> None:
+    """The time-step study at one L (one job per L, so they run side by side)."""
+    from ..verification.dt_observables import dt_observables
+
+    table = dt_observables(
+        {float(length): int(piles)}, widths, dt_safeties, int(seed), int(replicates), make_discharge(protocol)
+    )
+    _verification_table(f"dt_observables L={length:g}", table, out)
+
+
+def verification_dt_defaults_length(
+    length: float,
+    piles: int,
+    widths: Sequence[float],
+    reference_safety: float,
+    seed: int,
+    replicates: int,
+    physics: dict,
+    deposition: dict,
+    protocol: dict,
+    out: str,
+) -> None:
+    """The chosen defaults (every stage at its own step) against every stage at the reference step, at one L."""
+    from ..verification.dt_observables import defaults_dt_observables
+
+    table = defaults_dt_observables(
+        {float(length): int(piles)},
+        widths,
+        float(reference_safety),
+        int(seed),
+        int(replicates),
+        make_params(physics),
+        make_deposition(deposition),
+        make_discharge(protocol),
+    )
+    _verification_table(f"dt_defaults L={length:g}", table, out)
+
+
+def _gathered(tables: Sequence[str], text_column: str) -> pd.DataFrame:
+    """The per-L tables of a study, one after the other; ``text_column``'s empty strings, which CSV
+    reads back as NaN, are empty strings again."""
+    table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
+    table[text_column] = table[text_column].fillna("").astype(str)
+    return table
+
+
+def verification_dt_defaults(tables: Sequence[str], out: str, verdict_out: str) -> None:
+    """The defaults study of every L: the whole table and its verdict (reference, defaults)."""
+    from ..verification.compare import verdict
+
+    table = _gathered(tables, "unstable")
+    write_csv(table, out)
+    _verification_table(Path(verdict_out).stem, verdict(table, by="setting"), verdict_out)
+
+
+def verification_dt_observables(
+    tables: Sequence[str], out: str, verdict_out: str, figure_outputs: Sequence[str], cpu: str = "cpu_s_per_discharge"
+) -> None:
+    """A time-step study of every L: the whole table, the verdict per step, the figure (``cpu``: the
+    column of what one unit of work cost)."""
+    from ..plots import verification as vp
+    from ..verification.compare import verdict
+
+    table = _gathered(tables, "unstable")
+    write_csv(table, out)
+    _verification_table(Path(verdict_out).stem, verdict(table, cpu), verdict_out)
+    vp.dt_observables(table, figure_outputs, cpu)
+
+
+def verification_dt_stage_length(
+    stage: str,
+    length: float,
+    piles: int,
+    widths: Sequence[float],
+    dt_safeties: Sequence[float],
+    seed: int,
+    replicates: int,
+    physics: dict,
+    deposition: dict,
+    protocol: dict,
+    out: str,
+) -> None:
+    """One stage's own time step at one L: "discharge" (one bank, its discharges at every step) or
+    "relaxation" (one rain, relaxed at every step) or "rain" (independent rains, each relaxed at its
+    default); the banks of the last two are discharged at every width, at the discharges' default step."""
+    from ..verification.dt_observables import (
+        discharge_dt_observables,
+        rain_dt_observables,
+        relaxation_dt_observables,
+    )
+
+    lengths = {float(length): int(piles)}
+    if stage == "discharge":
+        table = discharge_dt_observables(
+            lengths,
+            widths,
+            dt_safeties,
+            int(seed),
+            int(replicates),
+            make_discharge(protocol),
+            bank_params=make_params(physics),
+        )
+    else:
+        # every bank is discharged at every width too: a bank's N and h can agree while it clogs differently
+        study = relaxation_dt_observables if stage == "relaxation" else rain_dt_observables
+        table = study(
+            lengths,
+            dt_safeties,
+            int(seed),
+            int(replicates),
+            make_params(physics),
+            make_deposition(deposition),
+            widths,
+            make_discharge(protocol),
+        )
+    _verification_table(f"dt_{stage} L={length:g}", table, out)
+
+
+def verification_dt_stage(
+    stage: str, tables: Sequence[str], out: str, verdict_out: str, figures: Sequence[str]
+) -> None:
+    """One stage's time-step study of every L: as :func:`verification_dt_observables`, its cost per
+    discharge or per pile."""
+    cpu = "cpu_s_per_discharge" if stage == "discharge" else "cpu_s_per_pile"
+    verification_dt_observables(tables, out, verdict_out, figures, cpu)
+
+
+def verification_rain_stop_length(
+    length: float,
+    piles: int,
+    widths: Sequence[float],
+    windows: Sequence[int],
+    seed: int,
+    replicates: int,
+    physics: dict,
+    deposition: dict,
+    protocol: dict,
+    out: str,
+) -> None:
+    """The rain's stop rule at one L: one bank per stationary window, each discharged at every
+    width, against the longest window's (:mod:`pilesim.verification.rain_stop`)."""
+    from ..verification.rain_stop import rain_stop_observables
+
+    table = rain_stop_observables(
+        {float(length): int(piles)},
+        widths,
+        windows,
+        int(seed),
+        int(replicates),
+        make_params(physics),
+        make_deposition(deposition),
+        make_discharge(protocol),
+    )
+    _verification_table(f"rain_stop L={length:g}", table, out)
+
+
+def verification_rain_stop(tables: Sequence[str], out: str, summary_out: str, figures: Sequence[str]) -> None:
+    """The rain's stop rule at every L: the whole table, its summary per window and L, the figure."""
+    from ..plots import verification as vp
+    from ..verification.rain_stop import rain_stop_summary
+
+    table = _gathered(tables, "unstable")
+    write_csv(table, out)
+    _verification_table(Path(summary_out).stem, rain_stop_summary(table), summary_out)
+    vp.dt_observables(table, figures, "cpu_s_per_pile", by="stationary_window", reference="longest window")
+
+
+def verification_refinement_length(
+    length: float,
+    piles: int,
+    grids: dict,
+    seed: int,
+    replicates: int,
+    confidence: float,
+    protocol: dict,
+    statistics: dict,
+    out: str,
+) -> None:
+    """What a refined width grid buys at one L (:mod:`pilesim.verification.refinement`)."""
+    from ..verification.refinement import refinement_study
+
+    table = refinement_study(
+        {float(length): int(piles)},
+        grids,
+        int(seed),
+        int(replicates),
+        float(confidence),
+        protocol=make_discharge(protocol),
+        model=statistics["peak"],
+        window=statistics["peak_window"],
+    )
+    _verification_table(f"refinement L={length:g}", table, out)
+
+
+def verification_refinement(tables: Sequence[str], out_csv: str, out_md: str) -> None:
+    from ..verification.refinement import refinement_markdown
+
+    table = _gathered(tables, "flag")
+    write_csv(table, out_csv)
+    write_text(refinement_markdown(table), out_md)
+
+
+def verification_pile_count(
+    lengths: Sequence[float], piles: Sequence[int], seed: int, paper_values: str, out_csv: str, out_md: str
+) -> None:
+    """N_L under each named open choice of the deposition protocol, paired with the default piles."""
+    from ..io import read_yaml
+    from ..verification.pile_count import pile_count_markdown, pile_count_study
+
+    table = pile_count_study(lengths, piles, seed=seed)
+    paper = {float(e["L"]): float(e["value"]) for e in read_yaml(paper_values)["grains_per_pile"]}
+    write_csv(table, out_csv)
+    write_text(pile_count_markdown(table, paper), out_md)
+
+
+def verification_figures(work_precision: str, statistical: str, piles: str, outputs: Sequence[str]) -> None:
+    from ..plots import verification as vp
+
+    by_name = {Path(o).stem: [p for p in outputs if Path(p).stem == Path(o).stem] for o in outputs}
+    vp.work_precision(pd.read_csv(work_precision), by_name["work_precision"])
+    vp.statistical_accuracy(pd.read_csv(statistical), by_name["statistical_accuracy"])
+    vp.critical_width_vs_piles(pd.read_csv(piles), by_name["critical_width_vs_piles"])
