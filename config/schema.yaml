@@ -24,10 +24,11 @@ properties:
       style: {type: object, description: "matplotlib rcParams of figures/beyond/"}
   numerics:
     description: >
-      how the kernels are compiled (pilesim.core.compile): portable (default) gives the same bits on
-      every CPU; fast compiles for the host with fused multiply-adds, faster, and its piles are other
-      samples of the same study on every other kind of CPU
-    enum: [portable, fast]
+      how the kernels are compiled (pilesim.core.compile): portable (default) for LLVM's generic
+      CPU without contraction, the same bits on every CPU by construction; native for the host's
+      CPU without contraction, the same bits (tested) and faster; fast for the host with fused
+      multiply-adds, whose piles are other samples of the same study on every other kind of CPU
+    enum: [portable, native, fast]
   lengths:
     description: floor lengths L (in mean diameters)
     type: array

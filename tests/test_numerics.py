@@ -30,10 +30,11 @@ def test_the_default_is_portable_generic_and_uncontracted(portable):
 
 
 def test_the_bench_scene_ends_in_the_same_bits_for_the_generic_and_the_host_cpu(portable):
+    """The native mode compiles for the host's CPU by name, without contraction: the portable bits."""
     host = ll.get_host_cpu_name()
     assert host != "generic"
-    native = bench(NUMBA_CPU_NAME=host)
-    assert (native["cpu_target"], native["contract"]) == (host, False)
+    native = bench(PILESIM_NUMERICS="native")
+    assert (native["numerics"], native["cpu_target"], native["contract"]) == ("native", host, False)
     assert native["steps"] == portable["steps"] == 100_000
     assert native["final_state_sha256"] == portable["final_state_sha256"]
     assert native["final_grains"] == portable["final_grains"]

@@ -5,7 +5,8 @@
 # figures, report) are localrules in the Snakefile: they run on the submitting node.
 executor: slurm
 # The kernels' numerics (config key `numerics`, docs/model.md): portable, the same bits on every node
-# whatever its CPU, so a cluster run's files equal a laptop's. `fast` (the host's CPU, fused
+# whatever its CPU by construction, so a cluster run's files equal a laptop's. `native` gives the
+# same bits (tested on each machine the tests run on) about 1.25x faster; `fast` (fused
 # multiply-adds) would make each node's piles depend on its CPU model.
 config:
   - numerics=portable

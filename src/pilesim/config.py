@@ -238,8 +238,8 @@ def resolve(config: dict[str, Any]) -> dict[str, Any]:
 
 
 def numerics(value: str | None) -> str:
-    """The kernels' numerics (``pilesim.core.compile``): ``portable`` (default, the same bits on
-    every CPU) or ``fast`` (the host's CPU with fused multiply-adds: the bits depend on the CPU)."""
+    """The kernels' numerics (``pilesim.core.compile``): ``portable`` (default), ``native`` or
+    ``fast``; each is described in :mod:`pilesim.core.compile`."""
     if value is None:
         return MODES[0]
     if value not in MODES:

@@ -13,11 +13,20 @@ of :mod:`pilesim` (the workflow sets it from the configuration key ``numerics``)
     ``NUMBA_CPU_NAME`` still overrides the target (the tests compile for the host's name too and
     compare the bits).
 
+``native``
+    The host's CPU, without contraction: the same IEEE operations as ``portable``, rounded the same
+    way (LLVM keeps a strict floating-point program's results whatever instructions it selects), so
+    the bits are the portable ones -- which the tests check on every machine they run on, for the
+    bench scene and for every file of a small study -- with the host's vector units: about 1.25x
+    faster than ``portable`` on a Zen 3 host (docs/performance.md#numerics).  What ``portable``
+    adds is that guarantee by construction: one instruction set for every CPU.
+
 ``fast``
     The host's CPU, and ``fastmath={"contract"}``: LLVM fuses a multiplication and the addition it
     feeds into one fused multiply-add where the CPU has it (x86-64-v3 and newer, every AArch64).
-    Faster (docs/performance.md#numerics), and the bits then depend on the CPU: a pile is another
-    sample of the same study.  The mode is recorded in ``results/config_used.yaml``.
+    Barely faster than ``native`` (docs/performance.md#numerics), and the bits then depend on the
+    CPU: a pile is another sample of the same study.  The mode is recorded in
+    ``results/kernels.json`` and ``results/config_used.yaml``.
 
 No other fast-math flag is ever taken: NaN and infinity keep their IEEE meaning (the non-finite
 checks rely on it), no sum is reassociated, and no division or square root is approximated.
@@ -25,7 +34,7 @@ checks rely on it), no sum is reassociated, and no division or square root is ap
 Outside the kernels, the analysis calls NumPy and SciPy, which choose their own code at run time:
 NumPy's SIMD loops by the CPU's features (its float64 ``exp`` and ``log`` differ in the last bit
 with AVX-512) and OpenBLAS its kernels by the CPU's name, with a thread count that changes the order
-of a sum.  In the portable mode the workflow pins both for every job (:data:`LIBRARY_PINS`): NumPy's
+of a sum.  In the portable and native modes the workflow pins both for every job (:data:`LIBRARY_PINS`): NumPy's
 x86-64-v2 baseline, OpenBLAS's Nehalem kernels, one thread.  What is still not pinned: the C
 library's ``exp``/``log``/``pow`` behind NumPy's baseline loops and SciPy's fits (glibc chooses an
 FMA variant at run time), and any platform other than x86-64 for the two pins above.
@@ -36,7 +45,7 @@ import os
 from numba.core import config as _numba_config
 
 #: the admissible values of ``PILESIM_NUMERICS``
-MODES = ("portable", "fast")
+MODES = ("portable", "native", "fast")
 #: the LLVM CPU the portable mode compiles for
 PORTABLE_CPU = "generic"
 
@@ -57,7 +66,7 @@ if NUMERICS == "portable" and not os.environ.get("NUMBA_CPU_NAME"):
     _numba_config.CPU_FEATURES = ""
 
 
-#: environment of every job in the portable mode: NumPy's SIMD dispatch held at its x86-64-v2
+#: environment of every job in the portable and native modes: NumPy's SIMD dispatch held at its x86-64-v2
 #: baseline, OpenBLAS held to one kernel family and one thread (names another platform does not
 #: know are ignored by both libraries)
 LIBRARY_PINS = {
@@ -68,9 +77,9 @@ LIBRARY_PINS = {
 
 
 def pin_libraries(environ: dict) -> dict:
-    """Set :data:`LIBRARY_PINS` in ``environ`` (a job's environment) in the portable mode, leaving
+    """Set :data:`LIBRARY_PINS` in ``environ`` (a job's environment) unless the mode is fast, leaving
     any value the user set; the pins in force."""
-    if NUMERICS != "portable":
+    if NUMERICS == "fast":
         return {}
     for name, value in LIBRARY_PINS.items():
         environ.setdefault(name, value)
