@@ -20,7 +20,9 @@ def make_run(root):
     (res / "beyond" / "findings.md").write_text("# Beyond\n\n## w_c\n\n| study | w_c |\n")
     write_json({"kernel_hash": "x", "numerics": "portable"}, res / "kernels.json")
     for length, n in ((25, [40, 44, 48]), (50, [200, 210])):
-        write_table(pd.DataFrame({"pile_id": range(len(n)), "n": n}), res / f"L{length}" / "bank.parquet")
+        write_table(
+            pd.DataFrame({"L": float(length), "pile_id": range(len(n)), "N": n}), res / f"L{length}" / "bank.parquet"
+        )
         timing = pd.DataFrame({"steps": [1000.0] * len(n), "wall_s": [0.5] * len(n)})
         write_table(timing, bench / "timing" / "deposit" / f"L{length}_chunk0.parquet")
     for name in ("fig5.png", "fig4.png", "fig5.pdf"):

@@ -37,10 +37,22 @@ MEASURES = (
         "`snakemake --cores 2` on a clean clone",
     ),
     (
+        "default_study_wall_s_fast",
+        "the same with `numerics: fast`, wall seconds on 2 cores",
+        "none (what the fast mode buys)",
+        "`snakemake --cores 2 --config numerics=fast` on a clean clone",
+    ),
+    (
         "paper_core_hours",
         "`config/paper.yaml`, predicted core-hours",
         "≤ 100",
         "`python -m pilesim.cost --configfile config/paper.yaml --cores 256`",
+    ),
+    (
+        "paper_core_hours_fast",
+        "the same, calibrated on the `numerics: fast` run",
+        "none (what the fast mode buys)",
+        "the same, in the fast run's folder",
     ),
     (
         "paper_uniform_core_hours",
@@ -57,10 +69,28 @@ MEASURES = (
     ),
     ("lammps_ratio", "LAMMPS's wall time over pilesim's on the same pile", "≥ 4", "`python -m pilesim.peer --runs 11`"),
     (
-        "fast_over_portable",
-        "the bench scene, `numerics: fast` over `portable`, particle-steps/s",
+        "lammps_ratio_native",
+        "the same with `numerics: native`",
+        "none (the same bits as portable)",
+        "`PILESIM_NUMERICS=native python -m pilesim.peer --runs 11`",
+    ),
+    (
+        "lammps_ratio_fast",
+        "the same with `numerics: fast`",
         "none (what the fast mode buys)",
-        "`python -m pilesim.bench --runs 5`, once per mode, in turn",
+        "`PILESIM_NUMERICS=fast python -m pilesim.peer --runs 11`",
+    ),
+    (
+        "native_over_portable",
+        "the bench scene, `numerics: native` over `portable`, particle-steps/s",
+        "none (what the host's instruction set buys, the same bits)",
+        "`python -m pilesim.bench --runs 3 --no-split`, once per mode, in turn, 5 rounds",
+    ),
+    (
+        "fast_over_native",
+        "the same, `fast` over `native`",
+        "none (what fused multiply-adds buy)",
+        "the same",
     ),
     ("test_suite_wall_s", "the test suite, wall seconds on 2 cores", "≤ 1200 s", "`python -m pytest -q`"),
 )
@@ -151,7 +181,7 @@ def bank_table(results: Path, benchmarks: Path) -> str:
     banks = sorted(results.glob("L*/bank.parquet"), key=lambda p: float(p.parent.name[1:]))
     for bank in banks:
         length = bank.parent.name[1:]
-        n = read_table(bank)["n"].to_numpy(float)
+        n = read_table(bank)["N"].to_numpy(float)
         timing = sorted((benchmarks / "timing" / "deposit").glob(f"L{length}_chunk*.parquet"))
         if timing:
             t = np.concatenate([read_table(p)["wall_s"].to_numpy(float) for p in timing])
