@@ -254,8 +254,10 @@ def test_verification_target_writes_its_tables_and_figures(project):
 def test_report_has_the_figures_the_summary_and_the_configuration(project):
     snakemake(project, "--configfile", "config/test.yaml", "--report", "report.html")
     html = (project / "report.html").read_text(errors="replace")
-    for item in ("fig1.pdf", "fig1_forces.pdf", "fig5.pdf", "summary.md", "config_used.yaml", "paper_comparison.md"):
+    items = ("fig1.pdf", "fig1_forces.pdf", "fig5.pdf", "summary.md", "config_used.yaml", "paper_comparison.md")
+    for item in (*items, "paper_comparison.csv"):  # the csv: the side-by-side table rendered as a table
         assert item in html
+    assert "piles per L:\n10: 4, 15: 4;" in html  # in the order of the lengths, not of their keys
     # captions and the workflow description take their numbers from the configuration run
     assert "w = 1.0, 4.0" in html and "L = 15" in html and "95.0 %" in html and "pilesim" in html
 

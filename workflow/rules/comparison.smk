@@ -15,11 +15,17 @@ rule comparison_paper:
         critical="results/statistics/critical_width.json",
         boundaries="results/statistics/regime_boundaries.csv",
     output:
-        csv="results/paper_comparison.csv",
+        csv=report(
+            "results/paper_comparison.csv",
+            caption="../report/paper_comparison.rst",
+            category="Summary",
+            labels={"table": "the paper, side by side"},
+        ),
         md=report(
             "results/paper_comparison.md",
             caption="../report/paper_comparison.rst",
             category="Summary",
+            labels={"table": "the paper, side by side (markdown)"},
         ),
     log:
         "logs/comparison/paper.log",
