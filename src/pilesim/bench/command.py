@@ -74,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout.write("\n")
         return 0
     if args.rebuild_fixture:
-        from .deposition import DepositionProtocol, deposit
+        from ..deposition import DepositionProtocol, deposit
 
         first_protocol = DepositionProtocol(rain_dt_safety=None, relax_dt_safety=None)
         write_bank([deposit(75.0, seed=1, params=Params(skin=SCENE_SKIN), protocol=first_protocol)], fixture_path())

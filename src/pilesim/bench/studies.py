@@ -35,9 +35,9 @@ def discharge_split(lengths, widths, piles: int = 1, seed: int = 2010) -> dict:
     """Where a discharge's time goes, for each L and w: steps of the flow phase (to the last grain
     that left), of the settling phase after it, and the equilibrium checks (count and their own
     cost); grains per step; wall time. One pile per L unless ``piles`` says more; compile excluded."""
-    from .deposition import deposit
-    from .discharge import discharge
-    from .equilibrium import equilibrium_figures
+    from ..deposition import deposit
+    from ..discharge import discharge
+    from ..equilibrium import equilibrium_figures
 
     timed_run(read_pile(fixture_path()), Params(dt=1e-3), 10)  # compile first
     rows = []
@@ -110,8 +110,8 @@ def skin_costs(lengths, skins, widths, piles: int = 2, rounds: int = 3, seed: in
     their discharges at every width. Each skin's runs are other trajectories of a chaotic flow (the
     forces agree to rounding, the order of summation follows the list), so their step counts differ;
     the cost per grain-step is what a skin changes. Compile excluded."""
-    from .deposition import deposit
-    from .discharge import discharge, grain_steps_at
+    from ..deposition import deposit
+    from ..discharge import discharge, grain_steps_at
 
     discharge(deposit(6.0, 0), 1.0)  # compiles (or loads the cache)
     bank = {float(length): [deposit(float(length), seed, pile_id=k) for k in range(piles)] for length in lengths}
