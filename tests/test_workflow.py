@@ -117,11 +117,14 @@ def test_pilesim_readme_rewrites_every_generated_block_from_the_run(project, tmp
         assert (repo / "docs" / "img" / name).read_bytes() == (project / "figures" / name).read_bytes()
     bank = block_of((repo / "docs" / "reproduction.md").read_text(), BANK)
     lengths = yaml.safe_load((project / "config" / "test.yaml").read_text())["lengths"]
-    assert [line.split("|")[1].strip() for line in bank.splitlines()[3:]] == [str(v) for v in lengths]
+    rows = [line for line in bank.splitlines() if line.startswith("|") and "---" not in line][1:]  # no header
+    assert [line.split("|")[1].strip() for line in rows] == [str(v) for v in lengths]
     # the tracked README's block has the structure the command writes: provenance, then the same tables
     tracked = block_of((REPO / "README.md").read_text(), RESULTS)
     assert tracked.startswith("pilesim ") and " at commit " in tracked.splitlines()[0]
-    headers = [line for line in block.splitlines() if line.startswith("| ") and "---" not in line][:2]
+    lines = block.splitlines()
+    headers = [a for a, b in zip(lines, lines[1:]) if a.startswith("| ") and b.startswith("|---")]
+    assert len(headers) == 2  # the summary's table and the paper side by side
     for header in headers:
         assert header.split("|")[1:3] in [h.split("|")[1:3] for h in tracked.splitlines() if h.startswith("| ")]
 
@@ -257,7 +260,8 @@ def test_report_has_the_figures_the_summary_and_the_configuration(project):
     items = ("fig1.pdf", "fig1_forces.pdf", "fig5.pdf", "summary.md", "config_used.yaml", "paper_comparison.md")
     for item in (*items, "paper_comparison.csv"):  # the csv: the side-by-side table rendered as a table
         assert item in html
-    assert "piles per L:\n10: 4, 15: 4;" in html  # in the order of the lengths, not of their keys
+    # in the order of the lengths, not of their keys (the text sits JSON-escaped in the page)
+    assert re.search(r"piles per L:(\\n|\s)+10: 4, 15: 4;", html)
     # captions and the workflow description take their numbers from the configuration run
     assert "w = 1.0, 4.0" in html and "L = 15" in html and "95.0 %" in html and "pilesim" in html
 

@@ -24,7 +24,7 @@ RESOLVED = check_config(config)
 config.update(RESOLVED)
 # read by pilesim.core.compile in every job, which inherits this process's environment
 NUMERICS = RESOLVED["numerics"]
-os.environ["PILESIM_NUMERICS"] = NUMERICS
+os.environ.update(PILESIM_NUMERICS=NUMERICS)
 # NumPy's and OpenBLAS's run-time code choice held fixed in every job (portable mode)
 LIBRARY_PINS = pin_libraries(os.environ)
 
