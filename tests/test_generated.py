@@ -68,6 +68,10 @@ def test_the_wall_time_runs_from_the_first_jobs_start_to_the_last_jobs_end(tmp_p
 
 def test_every_block_is_rewritten_with_one_provenance_line(tmp_path, capsys):
     run, repo = make_run(tmp_path / "run"), make_repo(tmp_path / "repo")
+    # snakemake beyond, later in the same folder: one scenario job of 50 s ending at t = 2000
+    (run / "scenarios" / "x" / "benchmarks").mkdir(parents=True)
+    (run / "scenarios" / "x" / "benchmarks" / "y.tsv").write_text("s\n50\n")
+    os.utime(run / "scenarios" / "x" / "benchmarks" / "y.tsv", (2000.0, 2000.0))
     assert cli.main(["readme", "--run", str(run), "--repo", str(repo), "--commit", "abc1234"]) == 0
     assert len(json.loads(capsys.readouterr().out)["written"]) == 6
     readme = (repo / "README.md").read_text()
@@ -85,6 +89,7 @@ def test_every_block_is_rewritten_with_one_provenance_line(tmp_path, capsys):
     assert "| 25 | 3 | 44.0 ± 4.0 | 1 000 ± 0 | 0.5 ± 0.0 s |" in bank and "| 50 | 2 | 205.0 ± 7.1 |" in bank
     beyond = block_of((repo / "docs" / "beyond.md").read_text(), BEYOND)
     assert "### w_c" in beyond and "# Beyond" not in beyond
+    assert "; 0 min 50 s for `snakemake beyond` after the default study; " in beyond.splitlines()[0]
     # each measure at its most recent row of the history; one never measured says so
     perf = block_of((repo / "docs" / "performance.md").read_text(), PERFORMANCE)
     row = next(r for r in perf.splitlines() if "LAMMPS" in r)

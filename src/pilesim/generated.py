@@ -127,18 +127,22 @@ class Run:
         return cls(root / "results", root / "figures", root / "benchmarks")
 
 
-def wall_span(benchmarks: Path, until: float = float("inf")) -> tuple[float, datetime] | None:
+def wall_span(
+    benchmarks: Path | list[Path], until: float = float("inf"), since: float = -float("inf")
+) -> tuple[float, datetime] | None:
     """Seconds from the first job's start to the last job's end, and that end, from the run's
     Snakemake benchmark files (each written when its job ends, holding the job's wall seconds);
-    only the jobs that ended by ``until`` (a time stamp: the default target's last output)."""
+    only the jobs that ended by ``until`` (a time stamp: the default target's last output) and
+    started after ``since`` (for a later target run in the same folder)."""
     starts, ends = [], []
-    for tsv in benchmarks.rglob("*.tsv"):
-        with tsv.open() as fh:
-            rows = list(csv.DictReader(fh, delimiter="\t"))
-        end = tsv.stat().st_mtime
-        if rows and rows[-1].get("s") and end <= until + 1.0:
-            ends.append(end)
-            starts.append(end - float(rows[-1]["s"]))
+    for folder in [benchmarks] if isinstance(benchmarks, Path) else benchmarks:
+        for tsv in folder.rglob("*.tsv"):
+            with tsv.open() as fh:
+                rows = list(csv.DictReader(fh, delimiter="\t"))
+            end = tsv.stat().st_mtime
+            if rows and rows[-1].get("s") and since <= end - float(rows[-1]["s"]) and end <= until + 1.0:
+                ends.append(end)
+                starts.append(end - float(rows[-1]["s"]))
     if not ends:
         return None
     return max(ends) - min(starts), datetime.fromtimestamp(max(ends), UTC)
@@ -156,21 +160,27 @@ def git_commit(root: Path) -> str:
     return out.stdout.strip() or "unknown"
 
 
-def provenance(run: Run, commit: str) -> str:
-    """One line: which code ran, on what, how long, when."""
+def provenance(run: Run, commit: str, beyond: bool = False) -> str:
+    """One line: which code ran, on what, how long, when; ``beyond``: the time of ``snakemake beyond``
+    run after the default target in the same folder (its jobs and its scenarios')."""
     machine = run.benchmarks / "machine.json"
     m = read_json(machine) if machine.exists() else {}
     kernels = run.results / "kernels.json"
     numerics = read_json(kernels).get("numerics", "portable") if kernels.exists() else "unknown"
     outputs = [run.results / "summary.md", run.results / "paper_comparison.md", *run.figures.glob("fig*.pdf")]
-    span = wall_span(run.benchmarks, max((p.stat().st_mtime for p in outputs if p.exists()), default=float("inf")))
+    done = max((p.stat().st_mtime for p in outputs if p.exists()), default=float("inf"))
+    if beyond:
+        folders = [run.benchmarks, *sorted(run.results.parent.glob("scenarios/*/benchmarks"))]
+        span, what = wall_span(folders, since=done), "for `snakemake beyond` after the default study"
+    else:
+        span, what = wall_span(run.benchmarks, done), "from the first job to the last"
     wall, date = (minutes(span[0]), f"{span[1]:%Y-%m-%d}") if span else ("wall time not recorded", "undated")
     cpu = m.get("cpu", "unknown CPU")
     if m.get("llvm_cpu"):
         cpu += f" ({m['llvm_cpu']} by LLVM's name)"
     return (
         f"pilesim {m.get('version', __version__)} at commit {commit}; {cpu}, {m.get('cores', '?')} cores, "
-        f"Python {m.get('python', '?')}; numerics {numerics}; {wall} from the first job to the last; {date}."
+        f"Python {m.get('python', '?')}; numerics {numerics}; {wall} {what}; {date}."
     )
 
 
@@ -242,6 +252,6 @@ def write_blocks(run: Run, repo: Path, commit: str | None = None) -> list[str]:
     if findings.exists() and beyond.exists():  # written by snakemake beyond
         # its title is the page's; its sections sit one level down there
         body = findings.read_text().split("\n", 1)[1].replace("\n## ", "\n### ")
-        write_text(replace_block(beyond.read_text(), BEYOND, [line, body]), beyond)
+        write_text(replace_block(beyond.read_text(), BEYOND, [provenance(run, commit, beyond=True), body]), beyond)
         written.append(str(beyond))
     return written
