@@ -177,46 +177,50 @@ def test_a_w_c_inf_away_from_the_papers_differs():
     assert cmp.critical_row(PAPER, {"ok": False}, peaks, 0.95)["verdict"] == cmp.NOT_RUN
 
 
-def test_the_reported_w_c_inf_interval_covers_the_truth_in_95_percent_of_studies():
-    """300 synthetic studies with a known w_c(inf) = 5 and slope -60 in 1/L, at the default study's
-    unequal pile counts (48, 32, 24, 16, 8): every pile gives its own w_c(L) (scatter 1.2), w_c(L) is
-    their mean, and its replicates scatter as w_c(L) does between independent banks (what the
-    workflow's error scale makes of the pile bootstrap); w_c(inf) and its interval come from the
+PILES = {25.0: 48, 50.0: 32, 75.0: 24, 100.0: 16, 125.0: 8}  # the default study's, unequal per L
+REPLICATES = 300
+
+
+def w_c_inf_coverage(replicates_of, studies: int = 300) -> float:
+    """The share of synthetic studies whose reported w_c(inf) interval holds the truth, 5: at each L of
+    PILES every pile gives its own w_c(L) = 5 - 60/L + N(0, 1.2), w_c(L) is their mean, its replicates
+    are ``replicates_of(per_pile, study, L, rng)``, and w_c(inf) with its interval comes from the
     function the workflow calls (the percentile interval of the replicates' refits)."""
     rng = np.random.default_rng(20261223)
-    piles = {25.0: 48, 50.0: 32, 75.0: 24, 100.0: 16, 125.0: 8}
-    replicates, studies, covered = 300, 300, 0
-    for _ in range(studies):
+    covered = 0
+    for study in range(studies):
         peaks, reps = [], []
-        for length, n in piles.items():
-            estimate = (5.0 - 60.0 / length + rng.normal(0.0, 1.2, n)).mean()
-            boot = estimate + rng.normal(0.0, 1.2 / math.sqrt(n), replicates)
-            peaks.append({"L": length, "ok": True, "w_c": estimate, "w_c_se": boot.std(ddof=1)})
-            reps.append(pd.DataFrame({"L": length, "replicate": np.arange(replicates), "w_c": boot}))
+        for length, n in PILES.items():
+            per_pile = 5.0 - 60.0 / length + rng.normal(0.0, 1.2, n)
+            boot = replicates_of(per_pile, study, length, rng)
+            peaks.append({"L": length, "ok": True, "w_c": per_pile.mean(), "w_c_se": boot.std(ddof=1)})
+            reps.append(pd.DataFrame({"L": length, "replicate": np.arange(REPLICATES), "w_c": boot}))
         result = statistics.critical_width_at_infinity(pd.DataFrame(peaks), pd.concat(reps), 0.95)
-        assert result["ok"] and result["w_c_inf_lo"] < result["w_c_inf"] < result["w_c_inf_hi"]
+        assert result["ok"] and result["w_c_inf_lo"] <= result["w_c_inf"] <= result["w_c_inf_hi"]
         covered += result["w_c_inf_lo"] <= 5.0 <= result["w_c_inf_hi"]
-    assert abs(covered / studies - 0.95) <= 0.03
+    return covered / studies
+
+
+def test_the_reported_w_c_inf_interval_covers_the_truth_in_95_percent_of_studies():
+    """With w_c(L) replicates that scatter as w_c(L) does between independent banks (what the
+    workflow's error scale makes of the pile bootstrap)."""
+
+    def independent(per_pile, study, length, rng):
+        return per_pile.mean() + rng.normal(0.0, 1.2 / math.sqrt(per_pile.size), REPLICATES)
+
+    assert abs(w_c_inf_coverage(independent) - 0.95) <= 0.03
 
 
 def test_the_pile_bootstrap_alone_is_too_narrow_at_a_few_piles():
-    """Why the workflow widens w_c(L)'s replicates (fits.W_C_ERROR_SCALE): the same studies with the
-    replicates of the pile bootstrap as they come (the package's own streams) cover w_c(inf) in
-    clearly fewer than 95 % of them, since a bootstrap of n piles spreads as (n - 1)/n of the
-    sampling variance and the large sizes, which weigh most in the extrapolation, have 16 and 8."""
-    rng = np.random.default_rng(20261223)
-    piles = {25.0: 48, 50.0: 32, 75.0: 24, 100.0: 16, 125.0: 8}
-    replicates, studies, covered = 300, 300, 0
-    for study in range(studies):
-        peaks, reps = [], []
-        for length, n in piles.items():
-            per_pile = 5.0 - 60.0 / length + rng.normal(0.0, 1.2, n)
-            boot = per_pile[statistics.length_picks(n, replicates, study, length)].mean(axis=1)
-            peaks.append({"L": length, "ok": True, "w_c": per_pile.mean(), "w_c_se": boot.std(ddof=1)})
-            reps.append(pd.DataFrame({"L": length, "replicate": np.arange(replicates), "w_c": boot}))
-        result = statistics.critical_width_at_infinity(pd.DataFrame(peaks), pd.concat(reps), 0.95)
-        covered += result["w_c_inf_lo"] <= 5.0 <= result["w_c_inf_hi"]
-    assert covered / studies < 0.92
+    """Why the workflow widens w_c(L)'s replicates (fits.W_C_ERROR_SCALE): with the replicates of the
+    pile bootstrap as they come (the package's own streams) the interval covers clearly fewer than 95 %,
+    since a bootstrap of n piles spreads as (n - 1)/n of the sampling variance and the large sizes,
+    which weigh most in the extrapolation, have 16 and 8."""
+
+    def bootstrap(per_pile, study, length, rng):
+        return per_pile[statistics.length_picks(per_pile.size, REPLICATES, study, length)].mean(axis=1)
+
+    assert w_c_inf_coverage(bootstrap) < 0.92
 
 
 def test_the_markdown_has_a_row_per_quantity(table):
