@@ -63,15 +63,9 @@ def export(argv: list[str]) -> int:
     args = ap.parse_args(argv)
 
     from .export import discharge_frames, pile_frame, write_frames
-    from .io import read_bank
+    from .io import read_pile
 
-    piles = read_bank(args.bank)
-    ids = [p.pile_id for p in piles]
-    if args.pile is None and len(piles) != 1:
-        raise UsageError(f"{args.bank} holds {len(piles)} piles (ids {_ids(ids)}); name one with --pile")
-    if args.pile is not None and args.pile not in ids:
-        raise UsageError(f"--pile {args.pile}: {args.bank} holds piles {_ids(ids)}")
-    pile = piles[0] if args.pile is None else piles[ids.index(args.pile)]
+    pile = read_pile(args.bank, args.pile, name="--pile")  # a PileFileError is one line (main)
     if args.width is None:
         frames = [pile_frame(pile)]
         summary = {"pile": pile.pile_id, "L": pile.length, "grains": pile.n}
@@ -91,10 +85,6 @@ def export(argv: list[str]) -> int:
     json.dump(summary, sys.stdout)
     sys.stdout.write("\n")
     return 0
-
-
-def _ids(ids: list[int]) -> str:
-    return ", ".join(map(str, ids[:20])) + (f", ... ({len(ids)} in all)" if len(ids) > 20 else "")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -256,15 +256,17 @@ def write_pile(pile: Pile, path: PathLike) -> None:
     write_bank([pile], path)
 
 
-def read_pile(path: PathLike, pile_id: int | None = None) -> Pile:
-    """The pile ``pile_id`` of a bank file (None: the file must hold exactly one)."""
+def read_pile(path: PathLike, pile_id: int | None = None, name: str = "pile_id") -> Pile:
+    """The pile ``pile_id`` of a bank file (None: the file must hold exactly one).  ``name`` is what
+    the caller calls the choice (the command line's ``--pile``), for the message that asks for it."""
     piles = read_bank(path)
-    ids = ", ".join(str(p.pile_id) for p in piles)
+    shown = [str(p.pile_id) for p in piles[:20]]
+    ids = ", ".join(shown) + (f", ... ({len(piles)} in all)" if len(piles) > 20 else "")
     if pile_id is None:
         if len(piles) != 1:
-            raise PileFileError(f"{path}: holds {len(piles)} piles (ids {ids}); name one with pile_id")
+            raise PileFileError(f"{path}: holds {len(piles)} piles (ids {ids}); name one with {name}")
         return piles[0]
     for p in piles:
         if p.pile_id == pile_id:
             return p
-    raise PileFileError(f"{path}: no pile with id {pile_id} (it holds {ids})")
+    raise PileFileError(f"{path}: no pile with {name} {pile_id} (it holds {ids})")
