@@ -1,6 +1,6 @@
 """How the time-stepping kernels are compiled: the flags they share, in one place.
 
-Two modes, chosen by the environment variable ``PILESIM_NUMERICS`` before the first import
+Three modes, chosen by the environment variable ``PILESIM_NUMERICS`` before the first import
 of :mod:`pilesim` (the workflow sets it from the configuration key ``numerics``):
 
 ``portable`` (the default)
@@ -17,8 +17,8 @@ of :mod:`pilesim` (the workflow sets it from the configuration key ``numerics``)
     The host's CPU, without contraction: the same IEEE operations as ``portable``, rounded the same
     way (LLVM keeps a strict floating-point program's results whatever instructions it selects), so
     the bits are the portable ones -- which the tests check on every machine they run on, for the
-    bench scene and for every file of a small study -- with the host's vector units: about 1.25x
-    faster than ``portable`` on a Zen 3 host (docs/performance.md#numerics).  What ``portable``
+    bench scene and for every file of a small study -- with the host's vector units: faster than
+    ``portable`` (docs/performance.md#numerics).  What ``portable``
     adds is that guarantee by construction: one instruction set for every CPU.
 
 ``fast``
