@@ -2,9 +2,7 @@
 # (Magalhaes, Moreira & Atman, Phys. Rev. E).  Rules chain: deposition -> bank
 # of piles -> one discharge per outlet width -> statistics -> Figs 1-5 -> the
 # comparison with the paper.
-from snakemake.utils import min_version, validate
-
-from pilesim.config import numbers_from_text
+from snakemake.utils import min_version
 
 min_version("9.0")
 
@@ -14,21 +12,8 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
-# items of --config lists and mappings arrive as text: read numbers as numbers
-config.update(numbers_from_text(config))
-validate(config, "config/schema.yaml")
-
-
-report: "workflow/report/workflow.rst"
-
-
-include: "workflow/rules/common.smk"
-include: "workflow/rules/deposit.smk"
-include: "workflow/rules/discharge.smk"
-include: "workflow/rules/statistics.smk"
-include: "workflow/rules/figures.smk"
-include: "workflow/rules/comparison.smk"
-include: "workflow/rules/report.smk"
+# the study (what a scenario copies), then what is built on it
+include: "workflow/study.smk"
 include: "workflow/rules/verification.smk"
 include: "workflow/rules/movies.smk"
 include: "workflow/rules/scenarios.smk"

@@ -120,8 +120,8 @@ def test_rules_read_no_fallback_defaults():
     import re
     from pathlib import Path
 
-    rules = Path(__file__).resolve().parents[1] / "workflow" / "rules"
-    for path in rules.glob("*.smk"):
+    rules = Path(__file__).resolve().parents[1] / "workflow"
+    for path in rules.rglob("*.smk"):
         assert not re.search(r"\.get\([^()=]*,", path.read_text()), path.name
 
 

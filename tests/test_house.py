@@ -107,19 +107,23 @@ def test_the_private_name_check_can_fail(tmp_path):
 
 
 def test_each_rule_file_calls_the_adapters_of_its_own_module():
-    """workflow/rules/<stage>.smk runs scripts that call pilesim.pipeline.<stage> only."""
+    """workflow/rules/<stage>.smk (or workflow/rules/<stage>/<study>.smk) runs scripts that call
+    pilesim.pipeline.<stage> only."""
     import re
 
     from pilesim import pipeline
 
-    wrong = []
-    for smk in sorted((REPO / "workflow" / "rules").glob("*.smk")):
-        for script in re.findall(r'"\.\./scripts/(\w+)\.py"', smk.read_text()):
+    wrong, seen = [], 0
+    rules = REPO / "workflow" / "rules"
+    for smk in sorted(rules.rglob("*.smk")):
+        stage = smk.relative_to(rules).parts[0].removesuffix(".smk")
+        for script in re.findall(r'"(?:\.\./)+scripts/(\w+)\.py"', smk.read_text()):
+            seen += 1
             for name in re.findall(r"pipeline\.(\w+)\(", (REPO / "workflow" / "scripts" / f"{script}.py").read_text()):
                 module = getattr(pipeline, name).__module__
-                if name != "logged" and module != f"pilesim.pipeline.{smk.stem}":
+                if name != "logged" and module != f"pilesim.pipeline.{stage}":
                     wrong.append(f"{smk.name} -> {script}.py -> {module}.{name}")
-    assert wrong == []
+    assert wrong == [] and seen == len(list((REPO / "workflow" / "scripts").glob("*.py")))
 
 
 def test_the_scripts_pass_every_value_by_name():

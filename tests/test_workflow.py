@@ -460,7 +460,7 @@ def test_lint_is_clean():
 
 
 def test_snakefmt_is_clean():
-    files = [REPO / "Snakefile", *sorted((REPO / "workflow" / "rules").glob("*.smk"))]
+    files = [REPO / "Snakefile", *sorted((REPO / "workflow").rglob("*.smk"))]
     proc = subprocess.run(["snakefmt", "--check", *map(str, files)], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
@@ -468,7 +468,7 @@ def test_snakefmt_is_clean():
 def test_cheap_rules_are_local_and_the_slurm_profile_leaves_account_and_partition_to_the_plugin():
     # `localrule: True` in the rule itself, beside what it does
     local, rules = set(), set()
-    for path in [REPO / "Snakefile", *(REPO / "workflow" / "rules").glob("*.smk")]:
+    for path in [REPO / "Snakefile", *(REPO / "workflow").rglob("*.smk")]:
         for name, body in re.findall(r"^(?:rule|checkpoint) (\w+):\n((?:[ #].*\n|\n)*)", path.read_text(), re.M):
             rules.add(name)
             if re.search(r"^    localrule: True$", body, re.M):
@@ -483,7 +483,7 @@ def test_cheap_rules_are_local_and_the_slurm_profile_leaves_account_and_partitio
     profile = (REPO / "profiles" / "slurm" / "config.yaml").read_text()
     assert not re.search(r"^\s*slurm_(account|partition):", profile, re.M)  # commented out
     assert not (REPO / "workflow" / "envs").exists() and "conda:" not in "".join(
-        p.read_text() for p in (REPO / "workflow" / "rules").glob("*.smk")
+        p.read_text() for p in (REPO / "workflow").rglob("*.smk")
     )
 
 

@@ -1,9 +1,9 @@
-# Named scenarios: the same workflow again, once per entry of `scenarios:`, with
-# that entry's overrides merged into the study's configuration.  Each scenario is a
-# Snakemake module of this Snakefile under its own folder (scenarios/<name>/results,
-# .../figures, .../logs), with rules renamed <name>_*; a scenario's jobs depend only
-# on its own configuration, so adding one reruns nothing else.  Inside a scenario
-# `scenarios` is empty: modules do not nest.
+# Named scenarios: the study again, once per entry of `scenarios:`, with that entry's
+# overrides merged into the study's configuration.  Each scenario is a Snakemake module
+# of workflow/study.smk (the study's rules only: no verification, movies or beyond) under
+# its own folder (scenarios/<name>/results, .../figures, .../logs), with rules renamed
+# <name>_*; a scenario's jobs depend only on its own configuration, so adding one reruns
+# nothing else.
 import os
 
 from pilesim.config import scenario_config, scenario_names
@@ -16,7 +16,7 @@ for SCENARIO in SCENARIOS:
     SCENARIO_RULES = f"{SCENARIO}_"
     workflow.module(
         name=SCENARIO_MODULE,
-        snakefile=os.path.join(workflow.basedir, "Snakefile"),
+        snakefile=os.path.join(workflow.basedir, "workflow", "study.smk"),
         config=scenario_config(config, SCENARIO),
         prefix=f"scenarios/{SCENARIO}",
     )

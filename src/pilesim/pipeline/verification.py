@@ -1,4 +1,4 @@
-"""The verification studies: one function per rule of workflow/rules/verification.smk."""
+"""The verification studies: one function per rule of workflow/rules/verification/<study>.smk."""
 
 from __future__ import annotations
 
