@@ -150,7 +150,6 @@ OVERSIZE = {
     "config.py": 436,
     "cost.py": 401,
     "simulation.py": 575,
-    "verification/dt_observables.py": 556,
     "bench/command.py:main": 95,
     "beyond.py:findings": 81,
     "config.py:check_config": 117,

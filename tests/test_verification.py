@@ -102,7 +102,7 @@ def test_critical_width_error_shrinks_with_piles():
 def test_dt_observables_compares_every_observable_with_the_finest_step():
     import warnings
 
-    from pilesim.verification.dt_observables import dt_observables
+    from pilesim.verification.time_step import dt_observables
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the unstable step leaves piles short of equilibrium first
@@ -118,7 +118,7 @@ def test_dt_observables_compares_every_observable_with_the_finest_step():
 
 
 def test_a_discharge_step_study_discharges_one_bank_at_every_step_paired():
-    from pilesim.verification.dt_observables import discharge_dt_observables
+    from pilesim.verification.time_step import discharge_dt_observables
 
     t = discharge_dt_observables({10.0: 4}, [1.0, 3.0, 5.0], (0.04, 0.16), seed=2, replicates=50)
     ref = t[t["dt_safety"] == 0.04]
@@ -131,7 +131,7 @@ def test_a_discharge_step_study_discharges_one_bank_at_every_step_paired():
 
 
 def test_a_relaxation_step_study_relaxes_the_same_rain_at_every_step():
-    from pilesim.verification.dt_observables import relaxation_dt_observables
+    from pilesim.verification.time_step import relaxation_dt_observables
 
     t = relaxation_dt_observables({10.0: 4}, (0.08, 0.16), seed=2, replicates=50)
     assert set(t["observable"]) == {"N", "mean_h_over_L", "sigma_h_over_L", "F(N)"}
@@ -166,7 +166,7 @@ def test_the_rain_takes_its_own_step_and_the_relaxation_keeps_its_own():
 
 
 def test_a_rain_step_study_compares_independent_rains():
-    from pilesim.verification.dt_observables import rain_dt_observables
+    from pilesim.verification.time_step import rain_dt_observables
 
     t = rain_dt_observables({10.0: 4}, (0.08, 0.16), seed=2, replicates=50)
     assert set(t["observable"]) == {"N", "mean_h_over_L", "sigma_h_over_L", "F(N)"}
@@ -176,7 +176,7 @@ def test_a_rain_step_study_compares_independent_rains():
 
 def test_a_relaxation_step_study_discharges_its_banks_at_every_width():
     # N and h of a bank can agree while its packing clogs differently, so the discharges are compared too
-    from pilesim.verification.dt_observables import relaxation_dt_observables
+    from pilesim.verification.time_step import relaxation_dt_observables
 
     widths = [1.0, 2.0, 3.0]
     t = relaxation_dt_observables({10.0: 4}, (0.08, 0.16), seed=2, replicates=50, widths=widths)
@@ -271,7 +271,7 @@ def test_bank_shifts_set_each_grid_against_the_reference_on_the_same_bank():
 
 
 def test_the_defaults_are_compared_with_every_stage_at_the_finest_step():
-    from pilesim.verification.dt_observables import defaults_dt_observables
+    from pilesim.verification.time_step import defaults_dt_observables
 
     t = defaults_dt_observables({10.0: 4}, [1.0, 2.0, 3.0], seed=2, replicates=50)
     ref, dflt = t[t["setting"] == "reference"], t[t["setting"] == "defaults"]

@@ -173,7 +173,7 @@ def verification_dt_observables_length(
     out: str,
 ) -> None:
     """The time-step study at one L (one job per L, so they run side by side)."""
-    from ..verification.dt_observables import dt_observables
+    from ..verification.time_step import dt_observables
 
     table = dt_observables(
         {float(length): int(piles)}, widths, dt_safeties, int(seed), int(replicates), make_discharge(protocol)
@@ -194,7 +194,7 @@ def verification_dt_defaults_length(
     out: str,
 ) -> None:
     """The chosen defaults (every stage at its own step) against every stage at the reference step, at one L."""
-    from ..verification.dt_observables import defaults_dt_observables
+    from ..verification.time_step import defaults_dt_observables
 
     table = defaults_dt_observables(
         {float(length): int(piles)},
@@ -256,7 +256,7 @@ def verification_dt_stage_length(
     """One stage's own time step at one L: "discharge" (one bank, its discharges at every step) or
     "relaxation" (one rain, relaxed at every step) or "rain" (independent rains, each relaxed at its
     default); the banks of the last two are discharged at every width, at the discharges' default step."""
-    from ..verification.dt_observables import (
+    from ..verification.time_step import (
         discharge_dt_observables,
         rain_dt_observables,
         relaxation_dt_observables,

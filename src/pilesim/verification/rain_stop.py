@@ -24,7 +24,7 @@ from ..deposition import DepositionProtocol, deposit
 from ..discharge import DischargeProtocol, centre_height
 from ..params import Params
 from .compare import difference_counts, discharge_bank, paired_statistics
-from .dt_observables import paired_bank_and_discharge_rows
+from .time_step import paired_bank_and_discharge_rows
 
 
 def rain_stop_observables(
