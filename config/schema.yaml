@@ -147,41 +147,112 @@ properties:
     type: object
     additionalProperties: false
     properties:
-      length: {type: number, exclusiveMinimum: 0, description: L of the statistical-accuracy study}
-      piles: {type: integer, minimum: 2}
-      widths: {type: array, items: {type: number, minimum: 0}, description: below, near and above the transition}
-      stiff_kn: {type: array, items: {type: number, exclusiveMinimum: 0}}
-      kt_over_kn: {type: array, items: {type: number, minimum: 0}}
-      leaves_out_steps: {type: integer, minimum: 100}
-      free_fall_length: {type: number, exclusiveMinimum: 0}
-      seeds: {type: integer, minimum: 2}
-      stop_rule_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
-      stop_rule_piles: {type: integer, minimum: 1}
-      stop_rule_margins: {type: array, items: {type: number, minimum: 0}}
-      stop_rule_creep: {type: array, items: {type: number, exclusiveMinimum: 0}}
-      dt_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
-      dt_piles: {type: array, items: {type: integer, minimum: 2}}
-      pile_count_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
-      pile_count_piles: {type: array, items: {type: integer, minimum: 2}}
-      scatter_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, description: lengths of the study of w_c's bootstrap error}
-      scatter_piles: {type: array, items: {type: integer, minimum: 2}, description: piles of each of its banks at each length}
-      scatter_seeds: {type: array, items: {type: integer, minimum: 0}, minItems: 2, uniqueItems: true, description: one independent bank per seed}
-      refine_lengths: {type: array, items: {type: number, exclusiveMinimum: 0}}
-      refine_piles: {type: array, items: {type: integer, minimum: 2}}
+      length:
+        description: "L of the statistical-accuracy study"
+        type: number
+        exclusiveMinimum: 0
+      piles:
+        description: "its piles"
+        type: integer
+        minimum: 2
+      widths:
+        description: "its widths: below, near and above the transition at L = 25"
+        type: array
+        items: {type: number, minimum: 0}
+      stiff_kn:
+        description: "k_n of the stability study"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+      kt_over_kn:
+        description: "k_t/k_n of the stability study"
+        type: array
+        items: {type: number, minimum: 0}
+      leaves_out_steps:
+        description: "steps of each leaves-out timing"
+        type: integer
+        minimum: 100
+      free_fall_length:
+        description: "L of the free-fall comparison"
+        type: number
+        exclusiveMinimum: 0
+      seeds:
+        description: "piles of the free-fall comparison (the two rains are different trajectories, so their wall times differ by chaos: with 4 piles a saving came out anywhere from +13 % to −43 %)"
+        type: integer
+        minimum: 2
+      stop_rule_lengths:
+        description: "L of the stop-rule study (every width of the grid): every size of the default study"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+      stop_rule_piles:
+        description: "its piles per L (6 × 5 L × 13 widths = 390 discharges by default)"
+        type: integer
+        minimum: 1
+      stop_rule_margins:
+        description: "the neighbourhood margins it tries (`discharge.answer_margin`)"
+        type: array
+        items: {type: number, minimum: 0}
+      stop_rule_creep:
+        description: "the creep tolerances it tries (in d̄: no grain moved more than this between two checks, none in the hole)"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+      dt_lengths:
+        description: "L of the time-step study of every observable"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+      dt_piles:
+        description: "its piles per L"
+        type: array
+        items: {type: integer, minimum: 2}
+      pile_count_lengths:
+        description: "L of the pile-count study (N under each open choice of the deposition protocol)"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+      pile_count_piles:
+        description: "its piles per L (the same piles under every choice)"
+        type: array
+        items: {type: integer, minimum: 2}
+      scatter_lengths:
+        description: "L of the study of w_c's bootstrap error: independent banks' scatter against their own errors (`results/verification/critical_width_scatter*.csv`), which measures `statistics.w_c_error_scale`"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+      scatter_piles:
+        description: "piles of each bank at each of those L (the default study's)"
+        type: array
+        items: {type: integer, minimum: 2}
+      scatter_seeds:
+        description: "one bank per seed and L, each discharged at every width; none is the study's own seed, so the default run's banks can be set against them"
+        type: array
+        items: {type: integer, minimum: 0}
+        minItems: 2
+        uniqueItems: true
+      refine_lengths:
+        description: "L of the study of what a refined width grid buys (`results/verification/refinement.csv`)"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+      refine_piles:
+        description: "its piles per L (the same discharges serve every grid)"
+        type: array
+        items: {type: integer, minimum: 2}
       refine_grids:
-        description: named width grids, each as the top-level widths (with or without refine)
+        description: "the grids compared, each as the top-level `widths` (refined_<coarse step>_<fine step>_<half width>)"
         type: object
-        additionalProperties:
-          type: object
-          required: [min, max, step]
-          properties:
-            min: {type: number, minimum: 0}
-            max: {type: number, minimum: 0}
-            step: {type: number, exclusiveMinimum: 0}
-            refine: {type: ["object", "null"]}
-      dt_safeties: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
-      dt_stage_safeties: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
-      rain_stop_windows: {type: array, minItems: 2, uniqueItems: true, items: {type: integer, minimum: 1}}
+        additionalProperties: {type: object, required: [min, max, step], properties: {min: {type: number, minimum: 0}, max: {type: number, minimum: 0}, step: {type: number, exclusiveMinimum: 0}, refine: {type: [object, 'null']}}}
+      dt_safeties:
+        description: "its steps, as fractions of the stability bound; the finest is the reference"
+        type: array
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      dt_stage_safeties:
+        description: "the steps of the three one-stage studies (`dt_discharge`: one bank discharged at each; `dt_relaxation`: one rain relaxed at each; `dt_rain`: independent rains at each; the banks of the last two discharged at every width), at `dt_lengths` with `dt_piles`; the finest is the reference"
+        type: array
+        minItems: 2
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      rain_stop_windows:
+        description: "the stationary windows (layers) of the rain's stop rule compared by `rain_stop` (one bank per window, each discharged at every width), at `dt_lengths` with `dt_piles`; the longest is the reference"
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
   limits:
     description: >
       sane upper bounds that stop a mistyped value before it runs for days or

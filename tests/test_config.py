@@ -1,5 +1,7 @@
 """Configuration helpers: one spelling per width, whole chunks, errors naming the key."""
 
+from pathlib import Path
+
 import pytest
 
 from pilesim.config import check_config, format_width, make_discharge, pile_chunks, width_grid
@@ -339,3 +341,56 @@ def test_every_shipped_configuration_is_valid(name):
     update_config(config, yaml.safe_load((folder / name).read_text()))
     validate(config, str(folder / "schema.yaml"))
     check_config(config)
+
+
+def test_config_readme_verification_table_is_the_one_generated_from_the_schema():
+    # each verification key's meaning is written once, in config/schema.yaml; `pilesim readme
+    # --settings-only` writes the table
+    from pilesim.generated import VERIFICATION_SETTINGS, block_of, verification_settings_table
+
+    repo = Path(__file__).resolve().parents[1]
+    tracked = block_of((repo / "config" / "README.md").read_text(), VERIFICATION_SETTINGS)
+    generated = verification_settings_table(repo / "config" / "schema.yaml")
+    assert tracked == generated, "run: pilesim readme --settings-only"
+
+
+def test_a_verification_setting_the_schema_does_not_describe_stops_the_table(tmp_path):
+    import yaml
+
+    from pilesim.generated import verification_settings_table
+
+    repo = Path(__file__).resolve().parents[1]
+    schema = yaml.safe_load((repo / "config" / "schema.yaml").read_text())
+    del schema["properties"]["verification"]["properties"]["rain_stop_windows"]
+    (tmp_path / "schema.yaml").write_text(yaml.safe_dump(schema))
+    with pytest.raises(ValueError, match="verification.rain_stop_windows"):
+        verification_settings_table(tmp_path / "schema.yaml")
+
+
+def _null_keys(node, path=""):
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from ([f"{path}/{key}"] if value is None else _null_keys(value, f"{path}/{key}"))
+
+
+def test_the_schema_has_no_key_without_a_value():
+    # a comma inside a flow mapping's unquoted text makes a key of the rest with no value (a
+    # description "below, near and above" did): jsonschema ignores it, so only this sees it
+    import yaml
+
+    assert list(_null_keys(yaml.safe_load("w: {type: array, description: below, near and above}"))) == [
+        "/w/near and above"
+    ]
+    schema = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "schema.yaml").read_text())
+    assert list(_null_keys(schema)) == []
+
+
+def test_a_rule_hands_a_study_its_own_settings_by_their_prefix():
+    from pilesim.config import resolve
+    from pilesim.verification.settings import of_study
+
+    verification = resolve(_config())["verification"]
+    assert of_study(verification, "rain_stop") == {"windows": verification["rain_stop_windows"]}
+    assert set(of_study(verification, "stop_rule")) == {"lengths", "piles", "margins", "creep"}
+    with pytest.raises(ValueError, match="'nothing_'"):
+        of_study(verification, "nothing")

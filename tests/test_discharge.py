@@ -98,7 +98,7 @@ def test_a_discharge_that_stops_when_its_answer_is_known_agrees_with_the_strict_
 def test_the_stop_rule_study_measures_the_candidate_inside_the_strict_run():
     from pilesim.verification.stop_rule import bound_by_length, stop_rule_study, summary
 
-    t = stop_rule_study([12.0], [0.0, 3.0], piles=1, seed=3, margins=(3.0,), creep_tolerances=(1e-3,))
+    t = stop_rule_study([12.0], [0.0, 3.0], piles=1, seed=3, margins=(3.0,), creep=(1e-3,))
     assert len(t) == 4 and (t["steps_early"] <= t["steps_strict"]).all()
     assert (t["grain_steps_early"] <= t["grain_steps_strict"]).all()
     no_hole = t[(t["w"] == 0.0) & (t["rule"] == "near_centre")].iloc[0]

@@ -34,12 +34,21 @@ def readme(argv: list[str]) -> int:
     ap.add_argument("--run", default=".", help="the finished run's folder, holding results/, figures/, benchmarks/")
     ap.add_argument("--repo", default=".", help="the checkout whose README.md and docs/ to rewrite")
     ap.add_argument("--commit", default=None, help="the commit the run ran (default: the run folder's git HEAD)")
+    ap.add_argument(
+        "--settings-only",
+        action="store_true",
+        help="rewrite only config/README.md's settings tables, from config/schema.yaml (needs no run)",
+    )
     args = ap.parse_args(argv)
 
     from pathlib import Path
 
-    from .generated import Run, git_commit, write_blocks
+    from .generated import Run, git_commit, write_blocks, write_settings_tables
 
+    if args.settings_only:
+        json.dump({"written": write_settings_tables(Path(args.repo))}, sys.stdout)
+        sys.stdout.write("\n")
+        return 0
     run = Run.at(args.run)
     for needed in (run.results / "summary.md", run.results / "paper_comparison.md"):
         if not needed.exists():

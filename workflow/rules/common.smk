@@ -6,6 +6,7 @@ import os
 from pilesim.core import kernel_hash
 from pilesim.core.compile import pin_libraries
 from pilesim.io import read_json
+from pilesim.verification.settings import of_study
 from pilesim.config import (
     check_config,
     chunk_size_for,

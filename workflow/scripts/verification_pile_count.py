@@ -4,5 +4,5 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p, o = snakemake.params, snakemake.output
     pipeline.verification_pile_count(
-        lengths=p.lengths, piles=p.piles, seed=p.seed, paper_values=snakemake.input.paper, out_csv=o.csv, out_md=o.md
+        settings=p.settings, seed=p.seed, paper_values=snakemake.input.paper, out_csv=o.csv, out_md=o.md
     )

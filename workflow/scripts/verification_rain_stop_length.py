@@ -7,7 +7,7 @@ with pipeline.logged(snakemake.log[0]):
         length=p.length,
         piles=p.piles,
         widths=p.widths,
-        windows=p.windows,
+        settings=p.settings,
         seed=p.seed,
         replicates=p.replicates,
         physics=p.physics,

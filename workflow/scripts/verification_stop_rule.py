@@ -4,11 +4,8 @@ from pilesim import pipeline
 with pipeline.logged(snakemake.log[0]):
     p, o = snakemake.params, snakemake.output
     pipeline.verification_stop_rule(
-        lengths=p.lengths,
+        settings=p.settings,
         widths=p.widths,
-        piles=p.piles,
-        margins=p.margins,
-        creep=p.creep,
         seed=p.seed,
         protocol=p.protocol,
         out=o.table,

@@ -141,22 +141,18 @@ def verification_leaves_out(steps: int, free_fall_length: float, seeds: int, out
 
 
 def verification_stop_rule(
-    lengths: Sequence[float],
+    settings: dict,
     widths: Sequence[float],
-    piles: int,
-    margins: Sequence[float],
-    creep: Sequence[float],
     seed: int,
     protocol: dict,
     out: str,
     summary_out: str,
     bound_out: str,
 ) -> None:
+    """The stop-rule study at every width; ``settings``: its own (lengths, piles, margins, creep)."""
     from ..verification.stop_rule import bound_by_length, stop_rule_study, summary
 
-    table = stop_rule_study(
-        lengths, widths, int(piles), int(seed), tuple(margins), make_discharge(protocol), tuple(creep)
-    )
+    table = stop_rule_study(widths=widths, seed=int(seed), protocol=make_discharge(protocol), **settings)
     write_csv(table, out)
     _verification_table("stop_rule_summary", summary(table), summary_out)
     _verification_table("stop_rule_bound", bound_by_length(table), bound_out)
@@ -302,7 +298,7 @@ def verification_rain_stop_length(
     length: float,
     piles: int,
     widths: Sequence[float],
-    windows: Sequence[int],
+    settings: dict,
     seed: int,
     replicates: int,
     physics: dict,
@@ -311,18 +307,19 @@ def verification_rain_stop_length(
     out: str,
 ) -> None:
     """The rain's stop rule at one L: one bank per stationary window, each discharged at every
-    width, against the longest window's (:mod:`pilesim.verification.rain_stop`)."""
+    width, against the longest window's (:mod:`pilesim.verification.rain_stop`); ``settings``: its
+    own (``of_study(verification, "rain_stop")``)."""
     from ..verification.rain_stop import rain_stop_observables
 
     table = rain_stop_observables(
         {float(length): int(piles)},
         widths,
-        windows,
-        int(seed),
-        int(replicates),
-        make_params(physics),
-        make_deposition(deposition),
-        make_discharge(protocol),
+        seed=int(seed),
+        replicates=int(replicates),
+        params=make_params(physics),
+        deposition=make_deposition(deposition),
+        protocol=make_discharge(protocol),
+        **settings,
     )
     _verification_table(f"rain_stop L={length:g}", table, out)
 
@@ -373,14 +370,13 @@ def verification_refinement(tables: Sequence[str], out_csv: str, out_md: str) ->
     write_text(refinement_markdown(table), out_md)
 
 
-def verification_pile_count(
-    lengths: Sequence[float], piles: Sequence[int], seed: int, paper_values: str, out_csv: str, out_md: str
-) -> None:
-    """N_L under each named open choice of the deposition protocol, paired with the default piles."""
+def verification_pile_count(settings: dict, seed: int, paper_values: str, out_csv: str, out_md: str) -> None:
+    """N_L under each named open choice of the deposition protocol, paired with the default piles;
+    ``settings``: its own (lengths, piles)."""
     from ..io import read_yaml
     from ..verification.pile_count import pile_count_markdown, pile_count_study
 
-    table = pile_count_study(lengths, piles, seed=seed)
+    table = pile_count_study(seed=seed, **settings)
     paper = {float(e["L"]): float(e["value"]) for e in read_yaml(paper_values)["grains_per_pile"]}
     write_csv(table, out_csv)
     write_text(pile_count_markdown(table, paper), out_md)

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -63,3 +65,15 @@ class VerificationSettings:
 
 
 DEFAULTS = VerificationSettings()
+
+
+def of_study(verification: Mapping[str, Any], study: str) -> dict[str, Any]:
+    """The settings of one study, named by its prefix: ``of_study(v, "rain_stop")`` is
+    ``{"windows": v["rain_stop_windows"]}``.  A rule passes this as ``params.settings`` and its adapter
+    hands it on to the study by keyword, so a new ``<study>_<name>`` setting reaches the study's
+    ``<name>`` argument with no edit in between, and a change to it reruns that study alone."""
+    prefix = f"{study}_"
+    found = {key.removeprefix(prefix): value for key, value in verification.items() if key.startswith(prefix)}
+    if not found:
+        raise ValueError(f"no verification setting starts with {prefix!r}")
+    return found

@@ -53,7 +53,7 @@ def stop_rule_study(
     seed: int = 1,
     margins=(2.0, 3.0, 5.0),
     protocol: DischargeProtocol | None = None,
-    creep_tolerances=(),
+    creep=(),
 ) -> pd.DataFrame:
     """One row per (L, w, pile, candidate): s and h strict and at the candidate's stop, and the steps
     of each. The candidates: ``near_centre`` (the grains within w/2 + margin of the centre at rest,
@@ -61,7 +61,7 @@ def stop_rule_study(
     tolerance, in d, since the last check, and none in the hole: ``creep_since``), one per tolerance."""
     protocol = protocol or DischargeProtocol()
     crit = protocol.equilibrium
-    candidates = [("near_centre", float(m)) for m in margins] + [("creep", float(c)) for c in creep_tolerances]
+    candidates = [("near_centre", float(m)) for m in margins] + [("creep", float(c)) for c in creep]
     rows = []
     for length in lengths:
         bank = [deposit(float(length), seed, pile_id=k) for k in range(piles)]

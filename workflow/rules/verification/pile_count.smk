@@ -13,8 +13,7 @@ rule verification_pile_count:
     benchmark:
         "benchmarks/verification/pile_count.tsv"
     params:
-        lengths=VERIFY["pile_count_lengths"],
-        piles=VERIFY["pile_count_piles"],
+        settings=of_study(VERIFY, "pile_count"),
         seed=config["seed"],
     script:
         "../../scripts/verification_pile_count.py"

@@ -15,7 +15,7 @@ rule verification_rain_stop_length:
         length=lambda wc: float(wc.L),
         piles=lambda wc: study_piles("dt", wc.L),
         widths=[float(w) for w in WIDTHS],
-        windows=VERIFY["rain_stop_windows"],
+        settings=of_study(VERIFY, "rain_stop"),
         seed=config["seed"],
         replicates=STATS["bootstrap"],
         physics=PHYSICS,

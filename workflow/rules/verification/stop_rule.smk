@@ -18,11 +18,8 @@ rule verification_stop_rule:
     benchmark:
         "benchmarks/verification/stop_rule.tsv"
     params:
-        lengths=VERIFY["stop_rule_lengths"],
+        settings=of_study(VERIFY, "stop_rule"),
         widths=[float(w) for w in WIDTHS],
-        piles=VERIFY["stop_rule_piles"],
-        margins=VERIFY["stop_rule_margins"],
-        creep=VERIFY["stop_rule_creep"],
         seed=config["seed"],
         protocol=DISCHARGE,
     script:
