@@ -149,11 +149,10 @@ def test_the_scripts_pass_every_value_by_name():
 OVERSIZE = {
     "config.py": 436,
     "cost.py": 401,
-    "simulation.py": 575,
     "bench/command.py:main": 95,
     "beyond.py:findings": 81,
     "config.py:check_config": 117,
-    "core/forces.py:compute_forces": 156,
+    "core/forces.py:compute_forces": 143,
     "cost.py:predict": 116,
     "deposition.py:deposit": 102,
     "verification/extreme_cases.py:extreme_cases": 125,

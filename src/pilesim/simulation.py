@@ -8,13 +8,28 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .bundles import (
+    contact_forces,
+    contact_law,
+    copy_rows,
+    floor_geometry,
+    grain_arrays,
+    new_boundary,
+    new_grains,
+    new_run_state,
+    new_verlet,
+    open_contacts,
+    restore_floor_springs,
+    restore_pair_springs,
+    what_failed,
+    widened,
+    write_new_grains,
+)
 from .core.figures import landed_figures, state_figures
-from .core.floor import FLOOR_WINDOW, place_floor_springs
 from .core.forces import compute_forces
 from .core.integrate import advance
-from .core.neighbours import build_verlet_list, place_pair_springs
+from .core.neighbours import build_verlet_list
 from .core.state import (
-    N_COUNTERS,
     Boundary,
     ContactLaw,
     Counter,
@@ -28,12 +43,19 @@ from .core.state import (
 from .errors import StabilityError
 from .params import Floor, Params
 
-_CELLS = 16384  # cell-list buffer; a box needing more cells uses larger ones (still correct)
 _FIXED_MASS = 1e100  # a fixed grain damps like a wall (m_eff -> m_i); 1e300 would overflow products
 #: A grain given a velocity may move at most this fraction of its radius in one step.  Faster,
 #: it could pass through a neighbour between two force evaluations; a grain falling from
 #: y = 1000 at the default step moves 0.1 of its radius per step.
 MAX_STEP_FRACTION = 0.25
+
+
+def _grain_copy(field: str, doc: str) -> property:
+    return property(lambda self: getattr(self._grains, field)[: self.n].copy(), doc=doc)
+
+
+def _count(table: str, index: int, doc: str) -> property:
+    return property(lambda self: int(getattr(self._run, table)[index]), doc=doc)
 
 
 class Simulation:
@@ -66,7 +88,7 @@ class Simulation:
         self.params = params if params is not None else Params()
         self.floor = floor
         self.name = name
-        pos, dia, vel, spin = self._grain_arrays(positions, diameters, velocities, spins)
+        pos, dia, vel, spin = grain_arrays(positions, diameters, velocities, spins)
         n = pos.shape[0]
 
         p = self.params
@@ -81,37 +103,11 @@ class Simulation:
                 f"{self.stability_bound:.6g} of the stiffest mode ({self._describe()})"
             )
         self._check_speeds(vel, dia)
-        self._law = ContactLaw(
-            kn=float(p.kn),
-            kt=float(p.kt),
-            mu=float(p.mu),
-            gamma_coef=p.damping_ratio * 2.0 * math.sqrt(p.kn),
-            clip_tensile=bool(p.clip_tensile),
-            friction=bool(p.friction),
-            gravity=float(p.gravity),
-            max_overlap=float(p.max_overlap),
-        )
-        if floor is not None:
-            present = floor.present()
-            self._floor_geometry = (
-                True,
-                present,
-                float(floor.x_left),
-                float(floor.grain_diameter),
-                0.5 * floor.grain_diameter,
-            )
-            self._exit = (-float(p.removal_depth), 0.5 * float(floor.length))
-        else:
-            self._floor_geometry = (False, np.zeros(1, dtype=np.uint8), 0.0, 1.0, 0.0)
-            self._exit = (-math.inf, math.inf)
+        self._law = contact_law(p)
+        self._floor_geometry, self._exit = floor_geometry(floor, p)
         cap = max(capacity or 0, n, 8)
         self._allocate(cap, neighbour_capacity)
-        self._run = RunState(
-            counters=np.zeros(N_COUNTERS, dtype=np.int64),
-            info_i=np.zeros(len(IntInfo), dtype=np.int64),
-            info_f=np.zeros(len(FloatInfo), dtype=np.float64),
-            new_index=np.zeros(cap, dtype=np.int64),
-        )
+        self._run = new_run_state(cap)
         self.steps_done = 0
         self._time_origin = (0.0, 0)  # (time, steps_done) when dt was last set
         self._next_id = 0
@@ -119,22 +115,6 @@ class Simulation:
         self._initialise_forces()
 
     # ------------------------------------------------------------------ buffers
-    @staticmethod
-    def _grain_arrays(positions, diameters, velocities, spins):
-        pos = np.asarray(positions, dtype=np.float64).reshape(-1, 2)
-        dia = np.asarray(diameters, dtype=np.float64).reshape(-1)
-        n = pos.shape[0]
-        if dia.shape[0] != n:
-            raise ValueError(f"{n} positions but {dia.shape[0]} diameters")
-        vel = np.zeros((n, 2)) if velocities is None else np.asarray(velocities, dtype=np.float64).reshape(n, 2)
-        spin = np.zeros(n) if spins is None else np.asarray(spins, dtype=np.float64).reshape(n)
-        for label, a in (("positions", pos), ("diameters", dia), ("velocities", vel), ("spins", spin)):
-            if not np.all(np.isfinite(a)):
-                raise ValueError(f"{label} must be finite")
-        if np.any(dia <= 0):
-            raise ValueError("diameters must be > 0")
-        return pos, dia, vel, spin
-
     def _check_speeds(self, vel, dia) -> None:
         """Refuse velocities that would carry a grain more than MAX_STEP_FRACTION of its radius in one step."""
         if not len(dia):
@@ -151,84 +131,28 @@ class Simulation:
                 f"({self._describe()})"
             )
 
-    @staticmethod
-    def _new_verlet(cap: int, width: int, skin: float, cell_head=None) -> VerletList:
-        return VerletList(
-            nbr=np.zeros((cap, width), dtype=np.uint32),
-            spring=np.zeros((cap, width)),
-            gamma=np.zeros((cap, width)),
-            count=np.zeros(cap, dtype=np.int64),
-            x_ref=np.zeros(cap),
-            y_ref=np.zeros(cap),
-            nbr_new=np.zeros((cap, width), dtype=np.uint32),
-            spring_new=np.zeros((cap, width)),
-            gamma_new=np.zeros((cap, width)),
-            count_new=np.zeros(cap, dtype=np.int64),
-            cell_head=np.zeros(_CELLS, dtype=np.int64) if cell_head is None else cell_head,
-            cell_next=np.zeros(cap, dtype=np.int64),
-            skin=float(skin),
-        )
-
-    def _new_boundary(self, cap: int) -> Boundary:
-        active, present, x_left, spacing, radius = self._floor_geometry
-        return Boundary(
-            floor_active=active,
-            present=present,
-            x_left=x_left,
-            spacing=spacing,
-            floor_radius=radius,
-            window_start=np.full(cap, -1, dtype=np.int64),
-            window_spring=np.zeros((cap, FLOOR_WINDOW)),
-            scratch=np.zeros(FLOOR_WINDOW),
-            removal_y=self._exit[0],
-            half_span=self._exit[1],
-        )
-
     def _allocate(self, cap: int, width: int) -> None:
-        self._grains = Grains(np.zeros(cap, dtype=np.int64), *(np.zeros(cap) for _ in Grains._fields[1:]))
-        self._verlet = self._new_verlet(cap, width, self.params.skin)
-        self._boundary = self._new_boundary(cap)
+        self._grains = new_grains(cap)
+        self._verlet = new_verlet(cap, width, self.params.skin)
+        self._boundary = new_boundary(cap, self._floor_geometry, self._exit)
 
     def _grow_grains(self, cap: int) -> None:
         """Re-allocate every per-grain buffer with a larger capacity, keeping the content."""
-        n = self.n
-        old_g, old_v, old_b = self._grains, self._verlet, self._boundary
-        self._allocate(cap, old_v.nbr.shape[1])
-        for new, old in zip(self._grains, old_g):
-            new[:n] = old[:n]
-        for name in ("nbr", "spring", "gamma", "count", "x_ref", "y_ref"):
-            getattr(self._verlet, name)[:n] = getattr(old_v, name)[:n]
-        self._boundary.window_start[:n] = old_b.window_start[:n]
-        self._boundary.window_spring[:n] = old_b.window_spring[:n]
+        old = (self._grains, self._verlet, self._boundary)
+        self._allocate(cap, self._verlet.nbr.shape[1])
+        copy_rows(old, (self._grains, self._verlet, self._boundary), self.n)
         self._run = self._run._replace(new_index=np.zeros(cap, dtype=np.int64))
 
     def _grow_neighbours(self) -> None:
         """Widen the Verlet-list rows (a row overflowed), keeping the list and its springs."""
-        old = self._verlet
-        cap, width = old.nbr.shape
-        self._verlet = self._new_verlet(cap, width * 2, old.skin, old.cell_head)
-        for name in ("nbr", "spring", "gamma"):
-            getattr(self._verlet, name)[:, :width] = getattr(old, name)
-        for name in ("count", "x_ref", "y_ref"):
-            getattr(self._verlet, name)[:] = getattr(old, name)
+        self._verlet = widened(self._verlet)
 
     def _insert(self, pos, dia, vel, spin) -> None:
         n0, k = self.n, pos.shape[0]
         if n0 + k > self._grains.x.shape[0]:
             self._grow_grains(max(2 * self._grains.x.shape[0], n0 + k))
-        g = self._grains
-        sl = slice(n0, n0 + k)
-        m = self.params.mass(dia)
-        g.x[sl], g.y[sl] = pos[:, 0], pos[:, 1]
-        g.vx[sl], g.vy[sl], g.om[sl] = vel[:, 0], vel[:, 1], spin
-        g.d[sl], g.m[sl] = dia, m
-        g.inv_m[sl] = 1.0 / m
-        g.inv_i[sl] = 8.0 / (m * dia * dia)
-        g.fx[sl], g.fy[sl], g.tq[sl] = 0.0, -m * self.params.gravity, 0.0
-        g.ids[sl] = np.arange(self._next_id, self._next_id + k)
-        self._boundary.window_start[sl] = -1
-        self._boundary.window_spring[sl] = 0.0
-        self._verlet.count[sl] = 0
+        ids = np.arange(self._next_id, self._next_id + k)
+        write_new_grains(self._grains, self._verlet, self._boundary, n0, ids, pos, dia, vel, spin, self.params)
         self._next_id += k
         self._run.counters[Counter.N] = n0 + k
         self._run.counters[Counter.REBUILD] = 1
@@ -237,7 +161,7 @@ class Simulation:
     def add_grains(self, positions, diameters, velocities=None, spins=None) -> np.ndarray:
         """Insert grains at the given state (they feel only gravity until the next
         force evaluation); returns their ids."""
-        pos, dia, vel, spin = self._grain_arrays(positions, diameters, velocities, spins)
+        pos, dia, vel, spin = grain_arrays(positions, diameters, velocities, spins)
         k = pos.shape[0]
         if k and float(np.min(self.params.mass(dia))) < self.params.mass(self.params.diameter_min) * (1 - 1e-12):
             raise ValueError("added grains are lighter than Params.diameter_min allows for the time step")
@@ -327,29 +251,11 @@ class Simulation:
     def set_springs(self, pair_i, pair_j, pair_spring, floor_i, floor_site, floor_spring) -> None:
         """Restore tangential springs (pairs by current index i < j; floor by grain and lattice site)."""
         self._rebuild()
-        v, b = self._verlet, self._boundary
-        pi = np.asarray(pair_i, dtype=np.int64)
-        pj = np.asarray(pair_j, dtype=np.int64)
-        lo, hi = np.minimum(pi, pj), np.maximum(pi, pj)
-        # the stored value is the force on the lower index; swapping i and j keeps it (f t is antisymmetric)
-        missing = place_pair_springs(v.nbr, v.count, lo, hi, np.asarray(pair_spring, dtype=np.float64), v.spring)
-        if missing >= 0:
-            raise ValueError(f"saved contact ({lo[missing]}, {hi[missing]}) is not within the neighbour cutoff")
+        restore_pair_springs(self._verlet, pair_i, pair_j, pair_spring)
         fi = np.asarray(floor_i, dtype=np.int64)
-        if fi.size:
-            if self.floor is None:
-                raise ValueError("floor springs given for a scene without a floor")
-            b.window_start[fi] = -1
-            b.window_spring[fi] = 0.0  # a grain without a window holds no floor springs
-            bad = place_floor_springs(
-                fi,
-                np.asarray(floor_site, dtype=np.int64),
-                np.asarray(floor_spring, dtype=np.float64),
-                b.window_start,
-                b.window_spring,
-            )
-            if bad >= 0:
-                raise ValueError(f"floor springs of grain {fi[bad]} span more than {FLOOR_WINDOW} sites")
+        if fi.size and self.floor is None:
+            raise ValueError("floor springs given for a scene without a floor")
+        restore_floor_springs(self._boundary, fi, floor_site, floor_spring)
         self._forces(0.0)
 
     # ------------------------------------------------------------------ running
@@ -405,21 +311,23 @@ class Simulation:
         )
 
     def _raise(self, status: int) -> None:
-        t = self.time
-        ids, info_i, info_f = self._grains.ids, self._run.info_i, self._run.info_f
-        if status == Status.NONFINITE:
-            i = int(self._run.counters[Counter.BAD])
-            where = f"grain {int(ids[i])} became non-finite"
-        else:
-            i, j = int(info_i[IntInfo.BAD_I]), int(info_i[IntInfo.BAD_J])
-            partner = "the floor" if j < 0 else f"grain {int(ids[j])}"
-            where = (
-                f"grain {int(ids[i])} overlaps {partner} by {info_f[FloatInfo.BAD_OVERLAP]:.4g} "
-                f"(limit {self.params.max_overlap:g} of a diameter)"
-            )
-        raise StabilityError(f"scene {self.name!r} unstable at t = {t:.6g}: {where} ({self._describe()})")
+        where = what_failed(status, self._grains.ids, self._run, self.params.max_overlap)
+        raise StabilityError(f"scene {self.name!r} unstable at t = {self.time:.6g}: {where} ({self._describe()})")
 
     # ------------------------------------------------------------------ observables
+    # per-grain copies and counters, each read from its bundle
+    spins = _grain_copy("om", "Spin of each grain.")
+    diameters = _grain_copy("d", "Diameter of each grain.")
+    masses = _grain_copy("m", "Mass of each grain.")
+    ids = _grain_copy("ids", "Identity of each grain (its index at creation or insertion).")
+    torques = _grain_copy("tq", "Net torque on each grain, at the last evaluation.")
+    left_through_hole = _count("counters", Counter.HOLE, "Grains that left through the hole.")
+    left_over_sides = _count("counters", Counter.SIDES, "Grains that left over the floor's ends.")
+    grain_steps = _count("counters", Counter.GRAIN_STEPS, "Grain-steps integrated: the work this scene cost.")
+    rebuilds = _count("counters", Counter.REBUILDS, "Verlet-list rebuilds so far.")
+    contact_count = _count("info_i", IntInfo.CONTACTS, "Open contacts at the last force evaluation.")
+    sliding_count = _count("info_i", IntInfo.SLIDING, "Contacts at Coulomb's limit in the last step.")
+
     @property
     def n(self) -> int:
         return int(self._run.counters[Counter.N])
@@ -438,55 +346,9 @@ class Simulation:
         return np.column_stack((self._grains.vx[: self.n], self._grains.vy[: self.n]))
 
     @property
-    def spins(self) -> np.ndarray:
-        return self._grains.om[: self.n].copy()
-
-    @property
-    def diameters(self) -> np.ndarray:
-        return self._grains.d[: self.n].copy()
-
-    @property
-    def masses(self) -> np.ndarray:
-        return self._grains.m[: self.n].copy()
-
-    @property
-    def ids(self) -> np.ndarray:
-        return self._grains.ids[: self.n].copy()
-
-    @property
     def forces(self) -> np.ndarray:
         """Net force (gravity included) on each grain, at the last evaluation."""
         return np.column_stack((self._grains.fx[: self.n], self._grains.fy[: self.n]))
-
-    @property
-    def torques(self) -> np.ndarray:
-        return self._grains.tq[: self.n].copy()
-
-    @property
-    def left_through_hole(self) -> int:
-        return int(self._run.counters[Counter.HOLE])
-
-    @property
-    def left_over_sides(self) -> int:
-        return int(self._run.counters[Counter.SIDES])
-
-    @property
-    def grain_steps(self) -> int:
-        """Grain-steps integrated so far: the work this scene has cost."""
-        return int(self._run.counters[Counter.GRAIN_STEPS])
-
-    @property
-    def rebuilds(self) -> int:
-        return int(self._run.counters[Counter.REBUILDS])
-
-    @property
-    def contact_count(self) -> int:
-        return int(self._run.info_i[IntInfo.CONTACTS])
-
-    @property
-    def sliding_count(self) -> int:
-        """Contacts whose spring was truncated at the Coulomb limit in the last step."""
-        return int(self._run.info_i[IntInfo.SLIDING])
 
     def kinetic_energy(self) -> float:
         return self.state_figures()[1]
@@ -522,54 +384,8 @@ class Simulation:
         """The open contacts of :meth:`contacts` with their forces on i (pairs) or on the grain
         (floor): normal ``*_fn`` = k_n delta - gamma v_n at the current velocities (positive:
         repulsive) and tangential ``*_ft`` (the stored spring), for drawing force chains."""
-        c = self.contacts()
-        g, law, p = self._grains, self._law, self.params
-        i, j = c["pair_i"], c["pair_j"].astype(np.int64)
-        dx, dy = g.x[i] - g.x[j], g.y[i] - g.y[j]
-        r = np.hypot(dx, dy)
-        nx, ny = dx / r, dy / r
-        m_eff = g.m[i] * g.m[j] / (g.m[i] + g.m[j])
-        v_n = (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny
-        fn = p.kn * (0.5 * (g.d[i] + g.d[j]) - r) - law.gamma_coef * np.sqrt(m_eff) * v_n
-        k = c["floor_i"]
-        if k.size:
-            site_x = self.floor.site_x()[c["floor_site"]]
-            fdx, fdy = g.x[k] - site_x, g.y[k]
-            fr = np.hypot(fdx, fdy)
-            fv_n = (g.vx[k] * fdx + g.vy[k] * fdy) / fr
-            ffn = p.kn * (0.5 * g.d[k] + 0.5 * self.floor.grain_diameter - fr) - law.gamma_coef * np.sqrt(g.m[k]) * fv_n
-        else:
-            ffn = np.zeros(0)
-        if p.clip_tensile:
-            fn, ffn = np.maximum(fn, 0.0), np.maximum(ffn, 0.0)
-        return {**c, "pair_fn": fn, "pair_ft": c["pair_spring"], "floor_fn": ffn, "floor_ft": c["floor_spring"]}
+        return contact_forces(self.contacts(), self._grains, self._law, self.params, self.floor)
 
     def contacts(self) -> dict[str, np.ndarray]:
         """Open contacts and their springs: pairs (current indices i < j) and floor (grain, lattice site)."""
-        n = self.n
-        g, v, b = self._grains, self._verlet, self._boundary
-        rows = np.repeat(np.arange(n), v.count[:n])
-        cols = np.concatenate([np.arange(c) for c in v.count[:n]]) if n else np.zeros(0, dtype=np.int64)
-        j = v.nbr[rows, cols]
-        dx = g.x[rows] - g.x[j]
-        dy = g.y[rows] - g.y[j]
-        touching = dx * dx + dy * dy < (0.5 * (g.d[rows] + g.d[j])) ** 2
-        out = {"pair_i": rows[touching], "pair_j": j[touching], "pair_spring": v.spring[rows, cols][touching]}
-        fi, fk, fs = [], [], []
-        if self.floor is not None:
-            site_x = self.floor.site_x()
-            r_floor = 0.5 * self.floor.grain_diameter
-            for i in np.nonzero(b.window_start[:n] >= 0)[0]:
-                k0 = b.window_start[i]
-                for s in range(FLOOR_WINDOW):
-                    k = k0 + s
-                    if k >= site_x.shape[0] or not b.present[k]:
-                        continue
-                    if (g.x[i] - site_x[k]) ** 2 + g.y[i] ** 2 < (0.5 * g.d[i] + r_floor) ** 2:
-                        fi.append(i)
-                        fk.append(k)
-                        fs.append(b.window_spring[i, s])
-        out["floor_i"] = np.asarray(fi, dtype=np.int64)
-        out["floor_site"] = np.asarray(fk, dtype=np.int64)
-        out["floor_spring"] = np.asarray(fs, dtype=np.float64)
-        return out
+        return open_contacts(self.n, self._grains, self._verlet, self._boundary, self.floor)

@@ -48,3 +48,34 @@ def tangential_spring(spring, v_slide, kt, dt, mu, fn):
     if f < -limit:
         return -limit, 1
     return f, 0
+
+
+@njit(inline="always")
+def tracked_peak(overlap, scale, peak, max_overlap):
+    """(peak, within): the largest overlap seen so far, in units of ``scale`` (the larger
+    diameter), and False if this contact's exceeds ``max_overlap`` (the caller reports it).
+
+    Rare: only a new maximum is tested against the limit (``peak`` never exceeds it), and divides;
+    coincident centres (r = 0) overlap by more than half a diameter, so they fail here."""
+    if overlap > peak * scale:
+        if overlap > max_overlap * scale:
+            return peak, False
+        return overlap / scale, True
+    return peak, True
+
+
+@njit(inline="always")
+def contact_force(fn, nx, ny, spring, v_slide, kt, dt, mu, friction):
+    """(px, py, f, slid): the force on i of one contact, the normal force ``fn`` along n plus,
+    with ``friction``, the tangential spring's new value ``f`` along t = (-n_y, n_x) (else f = 0:
+    no torque); ``slid`` is 1 if Coulomb's limit truncated it.  Shared by the pair and the floor
+    contacts, which differ only in their velocities and in who takes the reaction."""
+    px = fn * nx
+    py = fn * ny
+    f = 0.0
+    slid = 0
+    if friction:
+        f, slid = tangential_spring(spring, v_slide, kt, dt, mu, fn)
+        px -= f * ny
+        py += f * nx
+    return px, py, f, slid

@@ -6,7 +6,7 @@ import math
 from numba import njit
 
 from .compile import KERNEL
-from .contacts import distance_and_inverse, normal_force, tangential_spring
+from .contacts import contact_force, distance_and_inverse, normal_force, tracked_peak
 from .floor import FLOOR_WINDOW, site_offset, touched_range
 from .state import FloatInfo, IntInfo, Status
 
@@ -64,31 +64,23 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                 continue
             r, inv_r = distance_and_inverse(r2)
             overlap = rsum - r
-            scale = max(di, dj)
-            # rare: only a new maximum is tested against the limit (peak never exceeds it), and
-            # divides; coincident centres (r = 0) overlap by more than half a diameter, so fail here
-            if overlap > peak * scale:
-                if overlap > max_overlap * scale:
-                    info_i[IntInfo.BAD_I] = i
-                    info_i[IntInfo.BAD_J] = j
-                    info_f[FloatInfo.BAD_OVERLAP] = overlap
-                    return Status.OVERLAP
-                peak = overlap / scale
+            peak, within = tracked_peak(overlap, max(di, dj), peak, max_overlap)
+            if not within:
+                info_i[IntInfo.BAD_I] = i
+                info_i[IntInfo.BAD_J] = j
+                info_f[FloatInfo.BAD_OVERLAP] = overlap
+                return Status.OVERLAP
             nx = dx * inv_r
             ny = dy * inv_r
             dvx = vxi - vx[j]
             dvy = vyi - vy[j]
+            rj = 0.5 * dj
             fn = normal_force(overlap, dvx * nx + dvy * ny, kn, gamma[i, s], clip_tensile)
-            px = fn * nx
-            py = fn * ny
+            v_slide = -dvx * ny + dvy * nx - (ri * omi + rj * om[j])
+            px, py, f, slid = contact_force(fn, nx, ny, spring[i, s], v_slide, kt, dt, mu, friction)
             if friction:
-                rj = 0.5 * dj
-                v_slide = -dvx * ny + dvy * nx - (ri * omi + rj * om[j])
-                f, slid = tangential_spring(spring[i, s], v_slide, kt, dt, mu, fn)
                 spring[i, s] = f
                 sliding += slid
-                px -= f * ny
-                py += f * nx
                 tqi -= ri * f
                 tq[j] -= rj * f
             contacts += 1
@@ -128,29 +120,24 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                         return Status.OVERLAP
                     r, inv_r = distance_and_inverse(r2)
                     overlap = reach - r
-                    if overlap > peak * di:
-                        if overlap > max_overlap * di:
-                            info_i[IntInfo.BAD_I] = i
-                            info_i[IntInfo.BAD_J] = -1
-                            info_f[FloatInfo.BAD_OVERLAP] = overlap
-                            return Status.OVERLAP
-                        peak = overlap / di
+                    peak, within = tracked_peak(overlap, di, peak, max_overlap)
+                    if not within:
+                        info_i[IntInfo.BAD_I] = i
+                        info_i[IntInfo.BAD_J] = -1
+                        info_f[FloatInfo.BAD_OVERLAP] = overlap
+                        return Status.OVERLAP
                     nx = dx * inv_r
                     ny = yi * inv_r
                     fn = normal_force(overlap, vxi * nx + vyi * ny, kn, gamma_floor, clip_tensile)
-                    px = fn * nx
-                    py = fn * ny
+                    slot = k - old_start
+                    s_old = 0.0
+                    if old_start >= 0 and slot >= 0 and slot < FLOOR_WINDOW:
+                        s_old = scratch[slot]
+                    v_slide = -vxi * ny + vyi * nx - ri * omi
+                    px, py, f, slid = contact_force(fn, nx, ny, s_old, v_slide, kt, dt, mu, friction)
                     if friction:
-                        slot = k - old_start
-                        s_old = 0.0
-                        if old_start >= 0 and slot >= 0 and slot < FLOOR_WINDOW:
-                            s_old = scratch[slot]
-                        v_slide = -vxi * ny + vyi * nx - ri * omi
-                        f, slid = tangential_spring(s_old, v_slide, kt, dt, mu, fn)
                         window_spring[i, k - first] = f
                         sliding += slid
-                        px -= f * ny
-                        py += f * nx
                         tqi -= ri * f
                     contacts += 1
                     fxi += px

@@ -11,7 +11,7 @@ into an exception or grows a buffer and resumes (``resume=True`` skips the
 kick and drift already done in the interrupted step).
 """
 
-from numba import njit
+from numba import literal_unroll, njit
 
 from .compile import KERNEL
 from .forces import compute_forces
@@ -24,8 +24,7 @@ _HUGE = 1.0e12
 @njit(**KERNEL)
 def compact(n, grains, verlet, boundary, run):
     """Drop grains below ``boundary.removal_y``, keeping order, list rows and springs; returns the new n."""
-    ids, x, y, vx, vy, om = grains.ids, grains.x, grains.y, grains.vx, grains.vy, grains.om
-    fx, fy, tq, d, m, inv_m, inv_i = grains.fx, grains.fy, grains.tq, grains.d, grains.m, grains.inv_m, grains.inv_i
+    x, y = grains.x, grains.y
     nbr, spring, gamma, count = verlet.nbr, verlet.spring, verlet.gamma, verlet.count
     x_ref, y_ref = verlet.x_ref, verlet.y_ref
     window_start, window_spring = boundary.window_start, boundary.window_spring
@@ -46,19 +45,8 @@ def compact(n, grains, verlet, boundary, run):
         k = new_index[i]
         if k < 0:
             continue
-        ids[k] = ids[i]
-        x[k] = x[i]
-        y[k] = y[i]
-        vx[k] = vx[i]
-        vy[k] = vy[i]
-        om[k] = om[i]
-        fx[k] = fx[i]
-        fy[k] = fy[i]
-        tq[k] = tq[i]
-        d[k] = d[i]
-        m[k] = m[i]
-        inv_m[k] = inv_m[i]
-        inv_i[k] = inv_i[i]
+        for field in literal_unroll(grains):  # every per-grain array of the bundle, whatever it holds
+            field[k] = field[i]
         x_ref[k] = x_ref[i]
         y_ref[k] = y_ref[i]
         c = 0
