@@ -4,7 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from pilesim.config import check_config, format_width, make_discharge, pile_chunks, width_grid
+from pilesim.checks import check_config
+from pilesim.config import format_width, make_discharge, pile_chunks, width_grid
 
 
 def test_width_has_one_spelling():

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .analysis import fits, statistics
-from .analysis.refinement import check_refinement, width_grid
+from .analysis.refinement import width_grid as width_grid  # the grid a configuration names (for the rules)
 from .core.compile import MODES
 from .deposition import DepositionProtocol
 from .discharge import DischargeProtocol
@@ -189,7 +189,7 @@ def make_discharge(values: dict[str, Any] | None) -> DischargeProtocol:
     return DischargeProtocol.from_dict(dict(values or {}))
 
 
-def _settings(cls, values: dict[str, Any] | None):
+def settings_of(cls, values: dict[str, Any] | None):
     values = dict(values or {})
     unknown = set(values) - {f.name for f in dataclasses.fields(cls)}
     if unknown:
@@ -211,7 +211,7 @@ def _plain(value):
     return value
 
 
-def _named(key, fn, *args):
+def named(key, fn, *args):
     try:
         return fn(*args)
     except (TypeError, ValueError) as exc:
@@ -223,16 +223,16 @@ def resolve(config: dict[str, Any]) -> dict[str, Any]:
     out = {k: config[k] for k in ("lengths", "widths", "piles", "chunk_size", "seed")}
     out["widths"] = {**config["widths"], "refine": config["widths"].get("refine")}  # None: the coarse grid only
     out["numerics"] = numerics(config.get("numerics"))
-    out["params"] = _named("params", make_params, config.get("params"))
-    out["deposition"] = _named("deposition", make_deposition, config.get("deposition"))
-    out["discharge"] = _named("discharge", make_discharge, config.get("discharge"))
-    out["statistics"] = _named("statistics", _settings, StatisticsSettings, config.get("statistics"))
-    out["verification"] = _named("verification", _settings, VerificationSettings, config.get("verification"))
-    out["limits"] = _named("limits", _settings, Limits, config.get("limits"))
-    out["beyond"] = _named("beyond", _settings, BeyondSettings, config.get("beyond"))
+    out["params"] = named("params", make_params, config.get("params"))
+    out["deposition"] = named("deposition", make_deposition, config.get("deposition"))
+    out["discharge"] = named("discharge", make_discharge, config.get("discharge"))
+    out["statistics"] = named("statistics", settings_of, StatisticsSettings, config.get("statistics"))
+    out["verification"] = named("verification", settings_of, VerificationSettings, config.get("verification"))
+    out["limits"] = named("limits", settings_of, Limits, config.get("limits"))
+    out["beyond"] = named("beyond", settings_of, BeyondSettings, config.get("beyond"))
     figures = config.get("figures") or {}
     out["figures"] = {
-        name: _named(f"figures.{name}", _settings, cls, figures.get(name)) for name, cls in FIGURES.items()
+        name: named(f"figures.{name}", settings_of, cls, figures.get(name)) for name, cls in FIGURES.items()
     }
     return _plain(out)
 
@@ -297,140 +297,3 @@ def numbers_from_text(value):
             except ValueError:
                 pass
     return value
-
-
-def _finite_number(key: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"config key '{key}': must be a finite number, got {value!r}")
-    return float(value)
-
-
-def _refinement(key: str, coarse_step: float, refine: dict) -> tuple[float, float]:
-    """(step, half_width) of a refinement block the coarse grid allows; ValueError naming ``key``."""
-    fine, half = (_finite_number(f"{key}.{k}", refine[k]) for k in ("step", "half_width"))
-    try:
-        check_refinement(coarse_step, fine, half)
-    except ValueError as exc:
-        # a configfile that sets its own widths still inherits the default study's refinement
-        hint = " (widths.refine: null for the coarse grid alone)" if key == "widths.refine" else ""
-        raise ValueError(f"config key '{key}': {exc}{hint}") from None
-    return fine, half
-
-
-def check_config(config: dict[str, Any]) -> dict[str, Any]:
-    """Everything the schema cannot say, before any job runs; raises ValueError
-    naming the key and what is admissible.  Returns the resolved configuration."""
-    limits = _named("limits", _settings, Limits, config.get("limits"))
-    lift = "raise it under 'limits:' in the configuration if you mean it"
-    # lengths: finite, positive, within the limit, one spelling each
-    lengths = [_finite_number("lengths", length) for length in config["lengths"]]
-    for length in lengths:
-        if length <= 0:
-            raise ValueError(f"config key 'lengths': L must be > 0, got {length!r}")
-        if length > limits.max_length:
-            raise ValueError(
-                f"config key 'lengths': L = {length:g} is above limits.max_length = {limits.max_length:g} "
-                f"(a deposit grows as L^2 grains and L^3 time; the paper's largest is 125); {lift}"
-            )
-    spelt = [format_length(length) for length in lengths]
-    for name in set(spelt):
-        same = [length for length, s in zip(lengths, spelt) if s == name]
-        if len(same) > 1:
-            raise ValueError(
-                f"config key 'lengths': {same} would all be run as L{name} (lengths are named to 4 decimals); "
-                "give lengths that differ by at least 1e-4"
-            )
-    # widths: finite, counted before any grid is built
-    w = config["widths"]
-    lo, hi, step = (_finite_number(f"widths.{k}", w[k]) for k in ("min", "max", "step"))
-    if step <= 0 or hi < lo or lo < 0:
-        raise ValueError(f"config key 'widths': need 0 <= min <= max and step > 0, got {w!r}")
-    count = int(math.floor((hi - lo) / step + 1e-9)) + 1
-    if count > limits.max_widths:
-        raise ValueError(
-            f"config key 'widths': {count} widths from {lo:g} to {hi:g} in steps of {step:g} is above "
-            f"limits.max_widths = {limits.max_widths} (the paper's grid has 31); {lift}"
-        )
-    names = [format_width(x) for x in width_grid(w)]
-    if len(set(names)) != len(names):
-        raise ValueError("config key 'widths': the step is finer than 1e-4, widths would share a name")
-    refine = w.get("refine")
-    if refine is not None:
-        fine, half = _refinement("widths.refine", step, refine)
-        most = count + int(math.floor(2 * half / fine + 1e-9)) + 1
-        if most > limits.max_widths:
-            raise ValueError(
-                f"config key 'widths.refine': up to {most} widths per L with the refinement is above "
-                f"limits.max_widths = {limits.max_widths}; {lift}"
-            )
-        if fine < 1e-4:
-            raise ValueError("config key 'widths.refine.step': finer than 1e-4, widths would share a name")
-    # piles: whole chunks, within the limit
-    for length in lengths:
-        n = _named("piles", piles_for, config, length)
-        chunk = _named("chunk_size", chunk_size_for, config, length)
-        if n % chunk:
-            raise ValueError(
-                f"config key 'piles': {n} piles for L = {length:g} is not a multiple of chunk_size = "
-                f"{chunk} (whole chunks keep existing piles unchanged when piles are added)"
-            )
-        if n > limits.max_piles:
-            raise ValueError(
-                f"config key 'piles': {n} piles for L = {length:g} is above limits.max_piles = "
-                f"{limits.max_piles} (the paper's largest count is 10 000); {lift}"
-            )
-    resolved = resolve(config)
-    # physics the workflow cannot run: no gravity to rain with, a step beyond the stability bound
-    params = make_params(resolved["params"])
-    if params.gravity <= 0:
-        raise ValueError("config key 'params.gravity': the workflow rains grains onto the floor; it must be > 0")
-    bound = params.stability_bound()
-    if params.time_step() >= bound:
-        raise ValueError(
-            f"config key 'params.dt': dt = {params.time_step():.6g} is at or beyond the stability bound "
-            f"{bound:.6g} of the stiffest mode for these params; choose dt < {bound:.6g}, or dt: null to "
-            f"take dt_safety (0 < dt_safety < 1) times the bound"
-        )
-    verify = resolved["verification"]
-    # every study that pairs its lengths with pile counts: one count per length
-    for study in ("dt", "refine", "pile_count", "scatter"):
-        study_lengths, study_piles = verify[f"{study}_lengths"], verify[f"{study}_piles"]
-        if len(study_lengths) != len(study_piles):
-            raise ValueError(
-                f"config key 'verification.{study}_piles': {len(study_piles)} entries for "
-                f"{len(study_lengths)} {study}_lengths; give one pile count per length"
-            )
-    for name, grid in verify["refine_grids"].items():
-        if grid.get("refine"):
-            _refinement(f"verification.refine_grids.{name}", float(grid["step"]), grid["refine"])
-    # figures: the L they show must be run, the pile must exist
-    for name in ("fig1", "fig2"):
-        wanted = resolved["figures"][name]["length"]
-        if wanted is not None and format_length(_finite_number(f"figures.{name}.length", wanted)) not in spelt:
-            raise ValueError(
-                f"config key 'figures.{name}.length': L = {wanted:g} is not among the lengths run {spelt}; "
-                "choose one of them, or null (L = 75 if it is run, else the largest)"
-            )
-    fig1 = resolved["figures"]["fig1"]
-    shown = figure_length(fig1["length"], lengths)
-    available = piles_for(config, shown)
-    if fig1["pile"] is None:
-        if len(fig1["outcomes"]) != len(fig1["widths"]):
-            raise ValueError(
-                f"config key 'figures.fig1.outcomes': {len(fig1['outcomes'])} outcomes for "
-                f"{len(fig1['widths'])} widths; give one outcome ({' or '.join(FIG1_OUTCOMES)}) per width"
-            )
-        bad = [o for o in fig1["outcomes"] if o not in FIG1_OUTCOMES]
-        if bad:
-            raise ValueError(f"config key 'figures.fig1.outcomes': {bad} not among {list(FIG1_OUTCOMES)}")
-        if fig1["candidates"] < 1:
-            raise ValueError(f"config key 'figures.fig1.candidates': need >= 1, got {fig1['candidates']!r}")
-    elif fig1["pile"] >= available:
-        raise ValueError(
-            f"config key 'figures.fig1.pile': pile {fig1['pile']} does not exist at L = {shown:g}, which has "
-            f"{available} piles (0 .. {available - 1})"
-        )
-    for x in fig1["widths"]:
-        if _finite_number("figures.fig1.widths", x) < 0:
-            raise ValueError(f"config key 'figures.fig1.widths': widths must be >= 0, got {x!r}")
-    return resolved

@@ -7,8 +7,8 @@ from pilesim.core import kernel_hash
 from pilesim.core.compile import pin_libraries
 from pilesim.io import read_json
 from pilesim.verification.settings import of_study
+from pilesim.checks import check_config
 from pilesim.config import (
-    check_config,
     chunk_size_for,
     figure_length,
     scenario_config,
