@@ -147,11 +147,9 @@ def test_the_scripts_pass_every_value_by_name():
 #: modules over 400 lines and functions over 80 (kernels: 120) that predate the limits, at their
 #: size when the limits came in: none may grow, and each leaves this list when it is split
 OVERSIZE = {
-    "cost.py": 401,
     "bench/command.py:main": 95,
     "beyond.py:findings": 81,
     "core/forces.py:compute_forces": 143,
-    "cost.py:predict": 116,
     "deposition.py:deposit": 102,
     "verification/extreme_cases.py:extreme_cases": 125,
     "verification/leaves_out.py:leaves_out": 176,

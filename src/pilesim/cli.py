@@ -121,7 +121,7 @@ def _run(command: str, rest: list[str]) -> int:
 
         return bench(rest)
     if command == "cost":
-        from .cost import main as cost
+        from .cost.__main__ import main as cost
 
         return cost(rest)
     if command == "export":
