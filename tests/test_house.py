@@ -149,7 +149,6 @@ def test_the_scripts_pass_every_value_by_name():
 OVERSIZE = {
     "bench/command.py:main": 95,
     "beyond.py:findings": 81,
-    "core/forces.py:compute_forces": 143,
     "deposition.py:deposit": 102,
     "verification/extreme_cases.py:extreme_cases": 125,
     "verification/leaves_out.py:leaves_out": 176,

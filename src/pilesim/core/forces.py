@@ -11,15 +11,23 @@ from .floor import FLOOR_WINDOW, site_offset, touched_range
 from .state import FloatInfo, IntInfo, Status
 
 
+@njit(inline="always")
+def overlap_failure(info_i, info_f, i, j, overlap):
+    """Record grain i's overlap with j (-1: the floor) beyond the limit; the status to return.
+    Only on the failing path, so its array arguments cost nothing in the loop."""
+    info_i[IntInfo.BAD_I] = i
+    info_i[IntInfo.BAD_J] = j
+    info_f[FloatInfo.BAD_OVERLAP] = overlap
+    return Status.OVERLAP
+
+
 @njit(**KERNEL)
 def compute_forces(n, grains, verlet, boundary, law, dt, run):
     """Net force and torque on grains 0..n-1 at the current positions and (half-step) velocities.
 
-    ``dt`` is only the spring increment's step; pass 0.0 to evaluate forces
-    without advancing the tangential springs.  Writes contact counts and the
-    force on the floor into ``run.info_i``/``run.info_f``; returns a
-    :class:`Status`.
-    """
+    ``dt`` is only the spring increment's step (0.0: forces without advancing the tangential springs).
+    Writes contact counts and the force on the floor into ``run.info_i``/``run.info_f``; returns a
+    :class:`Status`."""
     x, y, vx, vy, om = grains.x, grains.y, grains.vx, grains.vy, grains.om
     d, m, fx, fy, tq = grains.d, grains.m, grains.fx, grains.fy, grains.tq
     nbr, spring, gamma, count = verlet.nbr, verlet.spring, verlet.gamma, verlet.count
@@ -29,12 +37,9 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
     kn, kt, mu, gamma_coef = law.kn, law.kt, law.mu, law.gamma_coef
     clip_tensile, friction, gravity, max_overlap = law.clip_tensile, law.friction, law.gravity, law.max_overlap
     info_i, info_f = run.info_i, run.info_f
-    n_floor = floor_present.shape[0]
-    inv_spacing = 1.0 / spacing
-    contacts = 0
-    sliding = 0
-    floor_fx = 0.0
-    floor_fy = 0.0
+    n_floor, inv_spacing = floor_present.shape[0], 1.0 / spacing
+    contacts, sliding = 0, 0
+    floor_fx, floor_fy = 0.0, 0.0
     peak = info_f[FloatInfo.PEAK_OVERLAP]
     for i in range(n):
         fx[i] = 0.0
@@ -42,16 +47,10 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
         tq[i] = 0.0
 
     for i in range(n):
-        xi = x[i]
-        yi = y[i]
-        di = d[i]
+        xi, yi, di = x[i], y[i], d[i]
         ri = 0.5 * di
-        vxi = vx[i]
-        vyi = vy[i]
-        omi = om[i]
-        fxi = 0.0
-        fyi = 0.0
-        tqi = 0.0
+        vxi, vyi, omi = vx[i], vy[i], om[i]
+        fxi, fyi, tqi = 0.0, 0.0, 0.0
         for s in range(count[i]):
             j = nbr[i, s]
             dx = xi - x[j]
@@ -66,10 +65,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
             overlap = rsum - r
             peak, within = tracked_peak(overlap, max(di, dj), peak, max_overlap)
             if not within:
-                info_i[IntInfo.BAD_I] = i
-                info_i[IntInfo.BAD_J] = j
-                info_f[FloatInfo.BAD_OVERLAP] = overlap
-                return Status.OVERLAP
+                return overlap_failure(info_i, info_f, i, j, overlap)
             nx = dx * inv_r
             ny = dy * inv_r
             dvx = vxi - vx[j]
@@ -78,11 +74,11 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
             fn = normal_force(overlap, dvx * nx + dvy * ny, kn, gamma[i, s], clip_tensile)
             v_slide = -dvx * ny + dvy * nx - (ri * omi + rj * om[j])
             px, py, f, slid = contact_force(fn, nx, ny, spring[i, s], v_slide, kt, dt, mu, friction)
-            if friction:
-                spring[i, s] = f
-                sliding += slid
-                tqi -= ri * f
-                tq[j] -= rj * f
+            # without friction f = 0 and slid = 0: these leave every value as it was
+            spring[i, s] = f
+            sliding += slid
+            tqi -= ri * f
+            tq[j] -= rj * f
             contacts += 1
             fxi += px
             fyi += py
@@ -102,9 +98,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                 window_start[i] = -1
                 # every site of kmin..kmax is within reach; the window starts at the first present
                 # one (a grain in the hole has removed sites within its reach)
-                first = -1
-                gamma_floor = 0.0
-                y2 = yi * yi
+                first, gamma_floor, y2 = -1, 0.0, yi * yi
                 for k in range(kmin, kmax + 1):
                     if floor_present[k] == 0:
                         continue
@@ -114,18 +108,12 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                         window_start[i] = k
                         gamma_floor = gamma_coef * math.sqrt(m[i])
                     elif k - first + 1 > FLOOR_WINDOW:
-                        info_i[IntInfo.BAD_I] = i
-                        info_i[IntInfo.BAD_J] = -1
-                        info_f[FloatInfo.BAD_OVERLAP] = reach - abs(yi)
-                        return Status.OVERLAP
+                        return overlap_failure(info_i, info_f, i, -1, reach - abs(yi))
                     r, inv_r = distance_and_inverse(r2)
                     overlap = reach - r
                     peak, within = tracked_peak(overlap, di, peak, max_overlap)
                     if not within:
-                        info_i[IntInfo.BAD_I] = i
-                        info_i[IntInfo.BAD_J] = -1
-                        info_f[FloatInfo.BAD_OVERLAP] = overlap
-                        return Status.OVERLAP
+                        return overlap_failure(info_i, info_f, i, -1, overlap)
                     nx = dx * inv_r
                     ny = yi * inv_r
                     fn = normal_force(overlap, vxi * nx + vyi * ny, kn, gamma_floor, clip_tensile)
@@ -135,10 +123,9 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                         s_old = scratch[slot]
                     v_slide = -vxi * ny + vyi * nx - ri * omi
                     px, py, f, slid = contact_force(fn, nx, ny, s_old, v_slide, kt, dt, mu, friction)
-                    if friction:
-                        window_spring[i, k - first] = f
-                        sliding += slid
-                        tqi -= ri * f
+                    window_spring[i, k - first] = f
+                    sliding += slid
+                    tqi -= ri * f
                     contacts += 1
                     fxi += px
                     fyi += py
