@@ -144,16 +144,9 @@ def test_the_scripts_pass_every_value_by_name():
     assert positional == []
 
 
-#: modules over 400 lines and functions over 80 (kernels: 120) that predate the limits, at their
-#: size when the limits came in: none may grow, and each leaves this list when it is split
-OVERSIZE = {
-    "bench/command.py:main": 95,
-    "beyond.py:findings": 81,
-    "deposition.py:deposit": 102,
-    "verification/extreme_cases.py:extreme_cases": 125,
-    "verification/leaves_out.py:leaves_out": 176,
-    "verification/work_precision.py:work_precision": 98,
-}
+#: modules over 400 lines and functions over 80 (kernels: 120) allowed, at their size: none since
+#: 0.3.0 split the last of them; an exception added here may not grow
+OVERSIZE: dict[str, int] = {}
 
 
 def oversize(root: Path) -> dict[str, int]:

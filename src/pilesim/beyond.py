@@ -153,10 +153,9 @@ def arch_table(discharges: dict[str, pd.DataFrame]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def findings(scen: pd.DataFrame, piles: pd.DataFrame, forms: pd.DataFrame, arches: pd.DataFrame) -> str:
-    """The answers, in words, from the tables (results/beyond/findings.md)."""
-    lines = ["# Beyond the paper: findings of this model at this sample size", ""]
-    lines += [
+def _critical_width_lines(scen: pd.DataFrame, piles: pd.DataFrame) -> list[str]:
+    """w_c(inf), its value from the shared sizes, the bank piles' order and the steps, per study."""
+    lines = [
         "## w_c(∞) and crystalline order of each study",
         "",
         "| study | w_c(∞) [95 %] | w_c(∞) from the shared sizes [95 %] | mean \\|ψ₆\\| of the bank piles "
@@ -178,7 +177,13 @@ def findings(scen: pd.DataFrame, piles: pd.DataFrame, forms: pd.DataFrame, arche
         "",
         f"The shared sizes are the L at which every study located w_c(L): {sizes.replace(' ', ', ') or 'none'}.",
     ]
-    lines += ["", "## Finite or vanishing critical width", ""]
+    return lines
+
+
+def _form_lines(forms: pd.DataFrame) -> list[str]:
+    """Finite or vanishing critical width, per (study, L, quantity), with the intervals that miss
+    their own estimate flagged and counted."""
+    lines = []
     lines += [
         "| study | L | quantity | verdict | Akaike weight of the finite form | finite w_c [95 %] |",
         "|---|---|---|---|---|---|",
@@ -219,7 +224,12 @@ def findings(scen: pd.DataFrame, piles: pd.DataFrame, forms: pd.DataFrame, arche
                 if count
             ),
         ]
-    lines += ["", "## Blocking arches", ""]
+    return lines
+
+
+def _arch_lines(arches: pd.DataFrame) -> list[str]:
+    """The share of clogged discharges stopped on a blocking arch, and the arches' span."""
+    lines = []
     a = arches[arches["clogged"] > 0]
     if len(a):
         share = a["with_arch"].sum() / a["clogged"].sum()
@@ -233,6 +243,15 @@ def findings(scen: pd.DataFrame, piles: pd.DataFrame, forms: pd.DataFrame, arche
                 f"Its span exceeds the hole: span / w from {span['arch_span_over_w'].min():.2f} to "
                 f"{span['arch_span_over_w'].max():.2f} over the (L, w) with arches."
             )
+    return lines
+
+
+def findings(scen: pd.DataFrame, piles: pd.DataFrame, forms: pd.DataFrame, arches: pd.DataFrame) -> str:
+    """The answers, in words, from the tables (results/beyond/findings.md)."""
+    lines = ["# Beyond the paper: findings of this model at this sample size", ""]
+    lines += _critical_width_lines(scen, piles)
+    lines += ["", "## Finite or vanishing critical width", ""] + _form_lines(forms)
+    lines += ["", "## Blocking arches", ""] + _arch_lines(arches)
     return "\n".join(lines) + "\n"
 
 

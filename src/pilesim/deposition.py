@@ -156,24 +156,66 @@ def deposit(
             f"deposit needs gravity > 0 to rain grains onto the floor, got Params.gravity = {params.gravity!r}"
         )
     wall0 = time.perf_counter()
-    rng = pile_rng(seed, length, pile_id)
-    g = params.gravity
     per_layer = protocol.grains_per_layer or max(1, int(round(length / 2.0)))
-    interval = protocol.layer_interval or default_layer_interval(params)
-    height = protocol.release_height or float(length)
-    max_layers = protocol.max_layers or int(math.ceil(4 * length))
-    floor = Floor(length)
     sim = Simulation(
         np.zeros((0, 2)),
         np.zeros(0),
         params=params,
-        floor=floor,
+        floor=Floor(length),
         name=f"deposit L={length:g} seed={seed} pile={pile_id}",
         capacity=4 * per_layer,
     )
-
     base = sim.dt  # Params.dt_safety of the bound, or the explicit Params.dt (which every stage keeps)
     _stage_step(sim, params, base, protocol.rain_dt_safety)
+    rained = rain(sim, pile_rng(seed, length, pile_id), float(length), per_layer, params, protocol)
+    rain_steps, rain_time, rain_dt = sim.steps_done, sim.time, sim.dt
+    _stage_step(sim, params, base, protocol.relax_dt_safety)
+    reached, figures = relax(sim, protocol.equilibrium)
+    if not reached:
+        warnings.warn(
+            f"deposit L={length:g} seed={seed} pile={pile_id}: no static equilibrium within "
+            f"{protocol.equilibrium.max_time:g} time units; recorded with equilibrium=false",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    meta = {
+        "L": float(length),
+        "seed": int(seed),
+        "pile_id": int(pile_id),
+        "params": params.to_dict(),
+        "protocol": protocol.to_dict(),
+        "layers": rained["layers"],
+        "grains_per_layer": per_layer,
+        "rain_stop": rained["stop_reason"],
+        "heap_counts": rained["counts"],
+        "rain_steps": int(rain_steps),
+        "rain_time": float(rain_time),
+        "steps": int(sim.steps_done),
+        "time": float(sim.time),
+        "dt": float(sim.dt),
+        "rain_dt": float(rain_dt),
+        "equilibrium": bool(reached),
+        "equilibrium_figures": figures,
+        "left_over_sides": sim.left_over_sides,
+        "n": sim.n,
+        "free_fall_steps_skipped": float(rained["skipped"]),
+        "peak_overlap": sim.peak_overlap,
+        "grain_steps": sim.grain_steps,
+    }
+    pile = Pile.from_simulation(sim, meta)
+    pile.timing["wall_s"] = time.perf_counter() - wall0
+    return pile
+
+
+def rain(sim: Simulation, rng, length: float, per_layer: int, params: Params, protocol: DepositionProtocol) -> dict:
+    """The rain on ``sim``: a layer of ``per_layer`` grains every layer interval, each released above
+    everything and inserted when its free fall reaches the heap, until the heap's count is stationary
+    (or ``max_layers``) and every pending grain is in.  Returns the layers, the heap counts, why it
+    stopped and the grain-steps of free fall not simulated."""
+    g = params.gravity
+    interval = protocol.layer_interval or default_layer_interval(params)
+    height = protocol.release_height or float(length)
+    max_layers = protocol.max_layers or int(math.ceil(4 * length))
     pending = _Pending()
     skipped = [0.0]  # grain-steps of free fall not simulated
     counts: list[int] = []
@@ -201,43 +243,7 @@ def deposit(
             horizon = min(horizon, layers * interval)
         horizon = min(horizon, _next_due(sim, pending, g, protocol))
         sim.run(max(horizon - sim.time, sim.dt))
-    rain_steps, rain_time, rain_dt = sim.steps_done, sim.time, sim.dt
-    _stage_step(sim, params, base, protocol.relax_dt_safety)
-    reached, figures = relax(sim, protocol.equilibrium)
-    if not reached:
-        warnings.warn(
-            f"deposit L={length:g} seed={seed} pile={pile_id}: no static equilibrium within "
-            f"{protocol.equilibrium.max_time:g} time units; recorded with equilibrium=false",
-            RuntimeWarning,
-            stacklevel=2,
-        )
-    meta = {
-        "L": float(length),
-        "seed": int(seed),
-        "pile_id": int(pile_id),
-        "params": params.to_dict(),
-        "protocol": protocol.to_dict(),
-        "layers": layers,
-        "grains_per_layer": per_layer,
-        "rain_stop": stop_reason,
-        "heap_counts": counts,
-        "rain_steps": int(rain_steps),
-        "rain_time": float(rain_time),
-        "steps": int(sim.steps_done),
-        "time": float(sim.time),
-        "dt": float(sim.dt),
-        "rain_dt": float(rain_dt),
-        "equilibrium": bool(reached),
-        "equilibrium_figures": figures,
-        "left_over_sides": sim.left_over_sides,
-        "n": sim.n,
-        "free_fall_steps_skipped": float(skipped[0]),
-        "peak_overlap": sim.peak_overlap,
-        "grain_steps": sim.grain_steps,
-    }
-    pile = Pile.from_simulation(sim, meta)
-    pile.timing["wall_s"] = time.perf_counter() - wall0
-    return pile
+    return {"layers": layers, "counts": counts, "stop_reason": stop_reason, "skipped": skipped[0]}
 
 
 def _stage_step(sim: Simulation, params: Params, base: float, dt_safety: float | None) -> None:

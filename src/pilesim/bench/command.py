@@ -21,7 +21,8 @@ from .scene import SCENE_SKIN, cpu_model, time_split, timed_run
 from .studies import discharge_split, skin_costs
 
 
-def main(argv: list[str] | None = None) -> int:
+def parser() -> argparse.ArgumentParser:
+    """The command line of ``python -m pilesim.bench``."""
     ap = argparse.ArgumentParser(prog="python -m pilesim.bench", description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=100_000)
     ap.add_argument("--runs", type=int, default=5)
@@ -54,25 +55,13 @@ def main(argv: list[str] | None = None) -> int:
         help="the CPU per grain-step of each Verlet skin on depositions of --piles piles at each of --lengths "
         "and their discharges at every --widths, in turn (--runs rounds); the first skin is the reference",
     )
-    args = ap.parse_args(argv)
-    if args.skins:
-        json.dump(skin_costs(args.lengths, args.skins, args.widths, args.piles, args.runs), sys.stdout)
-        sys.stdout.write("\n")
-        return 0
-    if args.workload:
-        json.dump(workload(args.lengths, args.piles, args.widths, args.against, args.pairs), sys.stdout)
-        sys.stdout.write("\n")
-        return 0
-    if args.discharge_split:
-        json.dump(discharge_split(args.lengths, args.widths, args.piles), sys.stdout)
-        sys.stdout.write("\n")
-        return 0
-    if args.quick:
-        args.steps, args.runs, args.no_split = 5000, 1, True
-    if args.against:
-        json.dump(against(args.against, args.pairs, args.steps, args.dt), sys.stdout)
-        sys.stdout.write("\n")
-        return 0
+    return ap
+
+
+def scene_benchmark(args: argparse.Namespace) -> dict:
+    """The standard scene (the L = 75 fixture pile discharged at w = 5): particle-steps per second over
+    ``args.runs`` runs of ``args.steps`` steps (compile time excluded), its final state's sha256 and,
+    unless ``args.no_split``, where the time goes."""
     if args.rebuild_fixture:
         from ..deposition import DepositionProtocol, deposit
 
@@ -113,6 +102,29 @@ def main(argv: list[str] | None = None) -> int:
     }
     if not args.no_split:
         out["split"] = time_split(pile, params, args.steps, wall)
-    json.dump(out, sys.stdout)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    if args.skins:
+        json.dump(skin_costs(args.lengths, args.skins, args.widths, args.piles, args.runs), sys.stdout)
+        sys.stdout.write("\n")
+        return 0
+    if args.workload:
+        json.dump(workload(args.lengths, args.piles, args.widths, args.against, args.pairs), sys.stdout)
+        sys.stdout.write("\n")
+        return 0
+    if args.discharge_split:
+        json.dump(discharge_split(args.lengths, args.widths, args.piles), sys.stdout)
+        sys.stdout.write("\n")
+        return 0
+    if args.quick:
+        args.steps, args.runs, args.no_split = 5000, 1, True
+    if args.against:
+        json.dump(against(args.against, args.pairs, args.steps, args.dt), sys.stdout)
+        sys.stdout.write("\n")
+        return 0
+    json.dump(scene_benchmark(args), sys.stdout)
     sys.stdout.write("\n")
     return 0

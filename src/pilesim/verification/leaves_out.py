@@ -73,30 +73,42 @@ def leaves_out(
     where it can be (``work_unit``: particle-steps or steps; deterministic, unlike the wall times of a
     shared machine), and whether results agree.  The equilibrium stop is set against a fixed run of
     ``fixed_duration`` (default the discharge's time cap: what a run without the stop must take)."""
-    rows = []
     params = Params()
+    return pd.DataFrame(
+        [
+            _free_fall(length_free_fall, seeds, params),
+            _floor_lookup(pile, w, steps, params),
+            *_tangential(pile, w, steps, params),
+            _arch(pile, params),
+            _compaction(pile, w, steps, params),
+            _equilibrium_stop(pile, w, params, fixed_duration),
+        ]
+    )
 
-    def row(work, how, on, off, result_on, result_off, same, note="", counted=(np.nan, np.nan, "")):
-        work_on, work_off, unit = counted
-        rows.append(
-            {
-                "work_skipped": work,
-                "turned_off_by": how,
-                "wall_s_skipping": on,
-                "wall_s_doing_it": off,
-                "saving": 1.0 - on / off if off > 0 else np.nan,
-                "work_unit": unit,
-                "work_skipping": work_on,
-                "work_doing_it": work_off,
-                "work_saving": 1.0 - work_on / work_off if work_off > 0 else np.nan,
-                "result_skipping": result_on,
-                "result_doing_it": result_off,
-                "agrees": bool(same),
-                "note": note,
-            }
-        )
 
-    # 1. free fall not simulated: the grain-steps avoided are counted exactly; wall times
+def _row(work, how, on, off, result_on, result_off, same, note="", counted=(np.nan, np.nan, "")) -> dict:
+    """One skipped piece of work: wall times skipping and doing it, the work counted, the results."""
+    work_on, work_off, unit = counted
+    return {
+        "work_skipped": work,
+        "turned_off_by": how,
+        "wall_s_skipping": on,
+        "wall_s_doing_it": off,
+        "saving": 1.0 - on / off if off > 0 else np.nan,
+        "work_unit": unit,
+        "work_skipping": work_on,
+        "work_doing_it": work_off,
+        "work_saving": 1.0 - work_on / work_off if work_off > 0 else np.nan,
+        "result_skipping": result_on,
+        "result_doing_it": result_off,
+        "agrees": bool(same),
+        "note": note,
+    }
+
+
+def _free_fall(length_free_fall: float, seeds: int, params: Params) -> dict:
+    """Free fall not simulated, against a rain that simulates it, on ``seeds`` piles."""
+    # free fall not simulated: the grain-steps avoided are counted exactly; wall times
     # and N differ between the two also through chaos (different piles), hence several seeds.
     # The work with the fall is the run's own plus the fall's grain-steps it skipped: the other
     # run's count is another trajectory's (at L = 10 its relaxation alone varies 2.5x between two
@@ -116,7 +128,7 @@ def leaves_out(
         simulated_full += b.meta["grain_steps"]
     diff = abs(np.mean(ns_on) - np.mean(ns_off))
     err = math.sqrt(np.var(ns_on, ddof=1) / seeds + np.var(ns_off, ddof=1) / seeds)
-    row(
+    return _row(
         "free fall not simulated",
         "DepositionProtocol(simulate_free_fall=True)",
         t_on,
@@ -129,7 +141,11 @@ def leaves_out(
         counted=(simulated, simulated + skipped, "particle-steps"),
     )
 
-    # 2. floor by lattice lookup, no floor-floor pairs, fixed grains never integrated.  A flow
+
+def _floor_lookup(pile, w: float, steps: int, params: Params) -> dict:
+    """The floor by lattice lookup, against floor grains as ordinary list particles."""
+
+    # floor by lattice lookup, no floor-floor pairs, fixed grains never integrated.  A flow
     # amplifies round-off chaotically, so the two are compared on the early trajectory (same
     # grains, 1 000 steps) and timed over the whole run.
     def by_id(sim, count):
@@ -150,7 +166,7 @@ def leaves_out(
     (early_a, _), (early_b, _) = lattice(1000), explicit(1000)
     gap = float(np.max(np.abs(early_a - early_b))) if early_a.shape == early_b.shape else np.inf
     ((_, work_on), t_on), ((_, work_off), t_off) = _timed(lambda: lattice(steps)), _timed(lambda: explicit(steps))
-    row(
+    return _row(
         "floor by lattice lookup (no floor neighbour search, no floor-floor pairs)",
         "floor grains as ordinary list particles with inv_m = 0",
         t_on,
@@ -162,26 +178,34 @@ def leaves_out(
         counted=(work_on, work_off, "particle-steps"),
     )
 
-    # 3. no tangential work when mu = 0 (and kt = 0)
+
+def _tangential(pile, w: float, steps: int, params: Params) -> list[dict]:
+    """No tangential work when mu = 0 or kt = 0, against the tangential path run anyway."""
+    rows = []
     for label, p0 in (("mu = 0", params.replace(mu=0.0)), ("kt = 0", params.replace(kt=0.0))):
         (x_on, t_on) = _timed(lambda p0=p0: _tangential_run(pile, p0, w, steps // 4, force_path=False))
         (x_off, t_off) = _timed(lambda p0=p0: _tangential_run(pile, p0, w, steps // 4, force_path=True))
         same = x_on.shape == x_off.shape and np.array_equal(x_on, x_off)
-        row(
-            f"tangential springs when {label}",
-            "the tangential path run anyway (springs stay zero)",
-            t_on,
-            t_off,
-            f"{x_on.shape[0]} grains",
-            f"{x_off.shape[0]} grains",
-            same,
-            "bit-identical trajectories",
+        rows.append(
+            _row(
+                f"tangential springs when {label}",
+                "the tangential path run anyway (springs stay zero)",
+                t_on,
+                t_off,
+                f"{x_on.shape[0]} grains",
+                f"{x_off.shape[0]} grains",
+                same,
+                "bit-identical trajectories",
+            )
         )
+    return rows
 
-    # 4. arch detection only where a figure needs it
+
+def _arch(pile, params: Params) -> dict:
+    """Arch detection only where a figure needs it."""
     (r_on, t_on) = _timed(lambda: discharge(pile, 2.0, params, DischargeProtocol(detect_arch=False)), 1)
     (r_off, t_off) = _timed(lambda: discharge(pile, 2.0, params, DischargeProtocol(detect_arch=True)), 1)
-    row(
+    return _row(
         "arch detection only for Fig. 1",
         "DischargeProtocol(detect_arch=True)",
         t_on,
@@ -191,7 +215,11 @@ def leaves_out(
         r_on.avalanche_size == r_off.avalanche_size and r_on.centre_height == r_off.centre_height,
     )
 
-    # 5. removed grains compacted away (compared on the grains still present after 1 000 steps)
+
+def _compaction(pile, w: float, steps: int, params: Params) -> dict:
+    """Removed grains compacted away, against fallen grains kept falling."""
+
+    # compared on the grains still present after 1 000 steps
     def removal(depth, k):
         sim = restore(pile, params.replace(removal_depth=depth), Floor(pile.length, w))
         sim.step(k)
@@ -203,7 +231,7 @@ def leaves_out(
     same_ids = np.array_equal(np.sort(ids_a), np.sort(ids_b))
     gap = float(np.max(np.abs(xa - xb))) if same_ids and xa.size else (0.0 if same_ids else np.inf)
     (_, t_on), (_, t_off) = (_timed(lambda: removal(params.removal_depth, steps)), _timed(lambda: removal(1e9, steps)))
-    row(
+    return _row(
         "removed grains compacted away",
         "removal_depth = 1e9 (fallen grains kept falling)",
         t_on,
@@ -214,7 +242,9 @@ def leaves_out(
         f"timed over {steps} steps",
     )
 
-    # 6. stop at equilibrium
+
+def _equilibrium_stop(pile, w: float, params: Params, fixed_duration: float) -> dict:
+    """The stop at equilibrium, against a fixed run of ``fixed_duration``."""
     (r_on, t_on) = _timed(lambda: discharge(pile, w, params), 1)
     fixed = dataclasses.replace(
         DISCHARGE_EQUILIBRIUM,
@@ -226,7 +256,7 @@ def leaves_out(
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         (r_off, t_off) = _timed(lambda: discharge(pile, w, params, DischargeProtocol(equilibrium=fixed)), 1)
-    row(
+    return _row(
         "stop at equilibrium",
         f"a fixed run of {fixed_duration:g} time units (equilibrium reached at {r_on.duration:.0f})",
         t_on,
@@ -236,7 +266,6 @@ def leaves_out(
         r_on.avalanche_size == r_off.avalanche_size and abs(r_on.centre_height - r_off.centre_height) < 1e-3,
         counted=(r_on.steps, r_off.steps, "steps"),
     )
-    return pd.DataFrame(rows)
 
 
 def _tangential_run(pile, params: Params, w: float, steps: int, force_path: bool):
