@@ -103,3 +103,14 @@ def test_vtk_polydata_reads_back_with_force_chains(tmp_path, pile):
 def test_unknown_format_is_refused(tmp_path, pile):
     with pytest.raises(ValueError, match=r"\.dump.*\.vtp"):
         write_frames([pile_frame(pile)], tmp_path / "pile.xyz")
+
+
+def test_a_frame_carries_grain_fields_by_their_names_in_the_engine_bundle():
+    # one list of grain fields: the Frame's are named as the Grains bundle names them
+    import dataclasses
+
+    from pilesim.core.state import Grains
+    from pilesim.export import FRAME_GRAIN_FIELDS, Frame
+
+    assert set(FRAME_GRAIN_FIELDS) <= set(Grains._fields)
+    assert set(FRAME_GRAIN_FIELDS) <= {f.name for f in dataclasses.fields(Frame)}

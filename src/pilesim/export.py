@@ -58,9 +58,13 @@ class Frame:
         return int(self.ids.size)
 
 
+#: the fields of the Simulation's Grains bundle a Frame carries, by their names there
+FRAME_GRAIN_FIELDS = ("ids", "x", "y", "vx", "vy", "om", "d")
+
+
 def frame_of(sim, floor: Floor, *, with_arch: bool = True) -> Frame:
     """The current state of a Simulation on ``floor`` as a Frame (contact forces included)."""
-    pos, vel = sim.positions, sim.velocities
+    pos = sim.positions
     c = sim.contact_forces() if sim.n else _no_contacts()
     arch = None
     if with_arch and floor.hole_width > 0 and sim.n:
@@ -78,13 +82,7 @@ def frame_of(sim, floor: Floor, *, with_arch: bool = True) -> Frame:
     return Frame(
         time=sim.time,
         step=sim.steps_done,
-        ids=sim.ids,
-        x=pos[:, 0],
-        y=pos[:, 1],
-        vx=vel[:, 0],
-        vy=vel[:, 1],
-        om=sim.spins,
-        d=sim.diameters,
+        **sim.grain_fields(FRAME_GRAIN_FIELDS),
         floor_x=floor.site_x()[present],
         floor_d=floor.grain_diameter,
         length=floor.length,

@@ -350,6 +350,10 @@ class Simulation:
         """Net force (gravity included) on each grain, at the last evaluation."""
         return np.column_stack((self._grains.fx[: self.n], self._grains.fy[: self.n]))
 
+    def grain_fields(self, names) -> dict[str, np.ndarray]:
+        """Copies of the named fields of the Grains bundle for the grains present (``ids``, ``x``, ...)."""
+        return {name: getattr(self._grains, name)[: self.n].copy() for name in names}
+
     def kinetic_energy(self) -> float:
         return self.state_figures()[1]
 
