@@ -87,6 +87,8 @@ properties:
       skin: {type: number, exclusiveMinimum: 0}
       max_overlap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.3}
       removal_depth: {type: number, exclusiveMinimum: 0}
+      damping_mass: {enum: [pair, lightest, heaviest]}
+      tangential_law: {enum: [truncated, printed]}
   deposition:
     description: pilesim.deposition.DepositionProtocol
     type: object

@@ -203,3 +203,83 @@ def test_every_grain_of_a_resting_pile_is_balanced_in_force_and_torque():
     # and as a whole: the floor carries the weight, with no net moment about the centre
     fx, fy = sim.floor_force()
     assert -fy == pytest.approx(weight.sum(), rel=1e-4)
+
+
+# --- the paper's open readings of the contact law (docs/model.md, "Readings of the paper")
+
+
+@pytest.mark.parametrize("damping_mass", ["lightest", "heaviest"])
+@pytest.mark.parametrize("zeta", [0.1, 0.3])
+def test_one_dashpot_for_every_contact_gives_each_pair_its_own_ratio(zeta, damping_mass):
+    # gamma = 2 zeta sqrt(m_ref k_n) for every contact: the unequal pair's ratio is then
+    # zeta sqrt(m_ref / m_eff), and e = exp(-pi z / sqrt(1 - z^2)) of that ratio
+    m_ref = model_mass(0.95) if damping_mass == "lightest" else 1.0
+    z = zeta * math.sqrt(m_ref / M_EFF)
+    p = Params(damping_ratio=zeta, damping_mass=damping_mass, mu=0.0, kt=0.0, gravity=0.0, dt=T_C / 400)
+    sim = Simulation(
+        [[-0.5 * D_SMALL - 1e-9, 0.0], [0.5 * D_LARGE + 1e-9, 0.0]],
+        [D_SMALL, D_LARGE],
+        velocities=[[0.5, 0.0], [-0.5, 0.0]],
+        params=p,
+    )
+    started = False
+    while sim.time < 5.0:
+        sim.step(1)
+        started |= sim.contact_count > 0
+        if started and not sim.contact_count:
+            break
+    v = sim.velocities
+    e = v[1, 0] - v[0, 0]
+    tol = 2 * z * (math.pi / T_C) * sim.dt + 1e-4
+    assert abs(e - restitution(z)) / restitution(z) <= tol
+    # and the pair's own reading differs by more than that (the test can tell them apart)
+    assert abs(restitution(zeta) - restitution(z)) / restitution(z) > 10 * tol
+
+
+def test_one_dashpot_for_every_contact_keeps_the_step_inside_the_mode_it_damps_most():
+    # heavier damping mass: the light pair is overdamped, and the bound of a damped mode,
+    # (2/omega)(sqrt(1 + z^2) - z), falls with z
+    pair, heavy = Params(), Params(damping_mass="heaviest")
+    assert heavy.stability_bound() < pair.stability_bound()
+    m = model_mass(0.95)
+    omega = math.sqrt(2.0 * 1000.0 / m)  # the groove, the stiffest normal mode
+    z = math.sqrt(2.0 * 1.0 / m)  # its two floor dashpots, each 2 sqrt(1 * k_n)
+    assert heavy.stability_bound() <= 2 / omega * (math.sqrt(1 + z * z) - z) + 1e-15
+
+
+def test_the_printed_tangential_law_caps_the_applied_force_and_keeps_the_spring():
+    # Eqs. (2) and (4) as printed: f_r grows by -k_t v_t dt and is never truncated; the force applied
+    # is min(|f_r|, mu |F_n|) sgn(f_r).  The stored law truncates f_r itself to the limit.
+    from pilesim.core.contacts import tangential_spring
+
+    kt, dt, mu, fn = 750.0, 0.01, 0.5, 1.0  # one step of v_t = 1 loads -7.5, the limit is 0.5
+    assert tangential_spring(0.0, 1.0, kt, dt, mu, fn, False) == (-0.5, -0.5, 1)
+    assert tangential_spring(0.0, 1.0, kt, dt, mu, fn, True) == (-7.5, -0.5, 1)
+    # reversing the slip: the truncated spring swings to the other limit at once; the printed one
+    # first unloads what it stored, so its applied force is 0 after one step back, not +0.5
+    assert tangential_spring(-0.5, -1.0, kt, dt, mu, fn, False) == (0.5, 0.5, 1)
+    assert tangential_spring(-7.5, -1.0, kt, dt, mu, fn, True) == (0.0, 0.0, 0)
+
+
+@pytest.mark.parametrize("law", ["truncated", "printed"])
+def test_a_disk_sent_sliding_rolls_at_two_thirds_under_either_tangential_law(law):
+    # while it slides the applied force is mu F_n under both laws, so the slip-to-roll answer holds
+    d, mu, v0, big = D_LARGE, 0.5, 0.6, 2000.0
+    sim = Simulation(
+        [[0.0, 0.5 * d], [0.0, -0.5 * big]], [d, big], params=Params(mu=mu, dt=2.5e-4, tangential_law=law)
+    )
+    sim.fix_grains([1])
+    sim.run(3.0)
+    sim.set_velocities([[v0, 0.0], [0.0, 0.0]], [0.0, 0.0])
+    t0 = sim.time
+    while sim.velocities[0, 0] + 0.5 * d * sim.spins[0] > 1e-3 * v0 and sim.time - t0 < 5.0:
+        sim.step(1)
+    assert sim.time - t0 == pytest.approx(v0 / (3 * mu * sim.params.gravity), rel=2e-2)
+    assert sim.velocities[0, 0] / v0 == pytest.approx(2.0 / 3.0, rel=2e-3)
+
+
+def test_unknown_readings_are_refused_by_name():
+    with pytest.raises(ValueError, match="Params.damping_mass"):
+        Params(damping_mass="reduced")
+    with pytest.raises(ValueError, match="Params.tangential_law"):
+        Params(tangential_law="capped")

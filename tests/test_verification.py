@@ -364,3 +364,18 @@ def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors(
     row = critical_width_of_bank(d, replicates=50)
     assert row["L"] == 25.0 and row["seed"] == 3 and row["piles"] == 8
     assert row["flag"] == "" and row["lo"] <= row["w_c"] <= row["hi"] and row["se"] > 0
+
+
+def test_a_complete_triangular_stack_on_a_base_of_l_grains_holds_l_l_plus_1_over_2():
+    # counted row by row here, not by the formula: L touching disks, L - 1 in their grooves, ... 1
+    from pilesim.verification.pile_count import CHOICES, READINGS, stack_grains
+
+    for base in (1, 2, 25, 125):
+        rows, width = 0, base
+        while width > 0:
+            rows, width = rows + width, width - 1
+        assert stack_grains(base) == rows
+    assert stack_grains(25) == 325 and stack_grains(125) == 7875
+    physics, _ = CHOICES["stack_units"][1](50.0)
+    assert physics == {"kn": 1000.0 * 1275, "kt": 750.0 * 1275}
+    assert set(READINGS) <= set(CHOICES)

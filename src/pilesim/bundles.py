@@ -37,6 +37,8 @@ def contact_law(p: Params) -> ContactLaw:
         friction=bool(p.friction),
         gravity=float(p.gravity),
         max_overlap=float(p.max_overlap),
+        damping_mass=float(p.single_damping_mass),
+        spring_kept=p.tangential_law == "printed",
     )
 
 
@@ -160,6 +162,9 @@ def contact_forces(c: dict, grains: Grains, law: ContactLaw, params: Params, flo
     r = np.hypot(dx, dy)
     nx, ny = dx / r, dy / r
     m_eff = g.m[i] * g.m[j] / (g.m[i] + g.m[j])
+    m_floor = g.m[c["floor_i"]]
+    if law.damping_mass > 0.0:
+        m_eff, m_floor = np.full_like(m_eff, law.damping_mass), np.full_like(m_floor, law.damping_mass)
     v_n = (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny
     fn = p.kn * (0.5 * (g.d[i] + g.d[j]) - r) - law.gamma_coef * np.sqrt(m_eff) * v_n
     k = c["floor_i"]
@@ -168,12 +173,16 @@ def contact_forces(c: dict, grains: Grains, law: ContactLaw, params: Params, flo
         fdx, fdy = g.x[k] - site_x, g.y[k]
         fr = np.hypot(fdx, fdy)
         fv_n = (g.vx[k] * fdx + g.vy[k] * fdy) / fr
-        ffn = p.kn * (0.5 * g.d[k] + 0.5 * floor.grain_diameter - fr) - law.gamma_coef * np.sqrt(g.m[k]) * fv_n
+        ffn = p.kn * (0.5 * g.d[k] + 0.5 * floor.grain_diameter - fr) - law.gamma_coef * np.sqrt(m_floor) * fv_n
     else:
         ffn = np.zeros(0)
     if p.clip_tensile:
         fn, ffn = np.maximum(fn, 0.0), np.maximum(ffn, 0.0)
-    return {**c, "pair_fn": fn, "pair_ft": c["pair_spring"], "floor_fn": ffn, "floor_ft": c["floor_spring"]}
+    ft, fft = c["pair_spring"], c["floor_spring"]
+    if law.spring_kept:  # the applied force: the stored spring capped at the Coulomb limit
+        ft = np.clip(ft, -p.mu * np.abs(fn), p.mu * np.abs(fn))
+        fft = np.clip(fft, -p.mu * np.abs(ffn), p.mu * np.abs(ffn))
+    return {**c, "pair_fn": fn, "pair_ft": ft, "floor_fn": ffn, "floor_ft": fft}
 
 
 def write_new_grains(grains, verlet, boundary, n0: int, ids, pos, dia, vel, spin, params: Params) -> None:

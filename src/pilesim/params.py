@@ -8,6 +8,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 FLOOR_GRAIN_DIAMETER = 0.1  # d/10, the substrate of docs/model.md
+#: whose mass sets a contact's dashpot: its own m_eff, or one mass for every contact
+DAMPING_MASSES = ("pair", "lightest", "heaviest")
+#: the Coulomb limit on the stored spring ("truncated") or on the applied force only ("printed")
+TANGENTIAL_LAWS = ("truncated", "printed")
 
 
 def check_stage_dt_safety(name: str, value) -> None:
@@ -39,6 +43,11 @@ class Params:
     (``Simulation.peak_overlap``, ``Pile.meta["peak_overlap"]``); hence 0.29,
     just inside the floor window's 0.3), ``removal_depth`` (a grain whose centre falls below
     y = -removal_depth has left the system).
+    Readings of the paper left open (docs/model.md, "Contact forces"): ``damping_mass`` -- "pair":
+    each contact critically damped for its own m_eff; "lightest" or "heaviest": one gamma_c =
+    2 damping_ratio sqrt(m k_n) for every contact, m the lightest or the largest grain's mass;
+    ``tangential_law`` -- "truncated": the stored spring truncated at mu|F_n|; "printed": Eqs. (2)
+    and (4) as printed, only the applied force capped.
     """
 
     kn: float = 1000.0
@@ -54,6 +63,8 @@ class Params:
     skin: float = 0.4
     max_overlap: float = 0.29
     removal_depth: float = 1.05
+    damping_mass: str = "pair"
+    tangential_law: str = "truncated"
 
     def __post_init__(self) -> None:
         nonneg = ("kt", "mu", "damping_ratio", "gravity")
@@ -66,6 +77,10 @@ class Params:
                 raise ValueError(f"Params.{name} must be > 0, got {value!r}")
             if value < 0:
                 raise ValueError(f"Params.{name} must be >= 0, got {value!r}")
+        if self.damping_mass not in DAMPING_MASSES:
+            raise ValueError(f"Params.damping_mass must be one of {DAMPING_MASSES}, got {self.damping_mass!r}")
+        if self.tangential_law not in TANGENTIAL_LAWS:
+            raise ValueError(f"Params.tangential_law must be one of {TANGENTIAL_LAWS}, got {self.tangential_law!r}")
         if not isinstance(self.clip_tensile, bool):
             raise ValueError(f"Params.clip_tensile must be true or false, got {self.clip_tensile!r}")
         if self.diameter_min > self.diameter_max:
@@ -89,6 +104,11 @@ class Params:
     def mass(self, diameter: float) -> float:
         return (diameter / self.diameter_max) ** 2
 
+    @property
+    def single_damping_mass(self) -> float:
+        """The one mass every contact's dashpot is critical for, or 0.0: each contact's own m_eff."""
+        return {"pair": 0.0, "lightest": self.mass(self.diameter_min), "heaviest": 1.0}[self.damping_mass]
+
     def stability_bound(self, lightest_mass: float | None = None) -> float:
         """Largest stable velocity-Verlet step of the stiffest two-body mode.
 
@@ -109,6 +129,14 @@ class Params:
             (math.sqrt(2.0 * self.kn / m), math.sqrt(2.0) * z),
             (math.sqrt(self.kn / m), z),
         ]
+        if self.damping_mass != "pair":
+            # one gamma for every contact: each mode's ratio is z sqrt(m_damp / its own mass)
+            md = self.single_damping_mass
+            modes = [
+                (math.sqrt(self.kn / (0.5 * m)), z * math.sqrt(md / (0.5 * m))),
+                (math.sqrt(2.0 * self.kn / m), z * math.sqrt(2.0 * md / m)),
+                (math.sqrt(self.kn / m), z * math.sqrt(md / m)),
+            ]
         if self.kt > 0.0:
             modes.append((math.sqrt(6.0 * self.kt / m), 0.0))
         return min(2.0 / omega * (math.sqrt(1.0 + zeta * zeta) - zeta) for omega, zeta in modes)

@@ -229,7 +229,7 @@ class Simulation:
         return self._grains, self._verlet, self._boundary, self._law, self._run
 
     def _rebuild(self) -> None:
-        while build_verlet_list(self.n, self._grains, self._verlet, self._law.gamma_coef) >= 0:
+        while build_verlet_list(self.n, self._grains, self._verlet, self._law.gamma_coef, self._law.damping_mass) >= 0:
             self._grow_neighbours()
         self._run.counters[Counter.REBUILD] = 0
         self._run.counters[Counter.REBUILDS] += 1

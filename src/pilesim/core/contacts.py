@@ -34,20 +34,23 @@ def normal_force(overlap, v_normal, kn, gamma, clip_tensile):
 
 
 @njit(inline="always")
-def tangential_spring(spring, v_slide, kt, dt, mu, fn):
-    """Cundall-Strack spring update with Coulomb truncation.
+def tangential_spring(spring, v_slide, kt, dt, mu, fn, spring_kept):
+    """Cundall-Strack spring update with the Coulomb limit.
 
-    Returns the new stored spring force and 1 if it was truncated (the contact
-    slides), else 0.  ``v_slide`` is the sliding velocity of i's contact point
-    relative to j's, along t = (-n_y, n_x).
+    Returns (the new stored spring force, the applied force, 1 if the spring was pushed beyond the
+    limit (the contact slides) else 0).  The applied force is the stored one capped at +-mu|F_n|; the stored one is
+    truncated to it too unless ``spring_kept`` (the paper's Eqs. 2 and 4 as printed).
+    ``v_slide`` is the sliding velocity of i's contact point relative to j's, along t = (-n_y, n_x).
     """
     f = spring - kt * v_slide * dt
     limit = mu * abs(fn)
+    # the contact slides when the spring is pushed beyond the limit (a kept spring resting beyond it,
+    # or coming back towards it, does not slide: the static contact of the printed law)
     if f > limit:
-        return limit, 1
+        return (f if spring_kept else limit), limit, int(f > spring)
     if f < -limit:
-        return -limit, 1
-    return f, 0
+        return (f if spring_kept else -limit), -limit, int(f < spring)
+    return f, f, 0
 
 
 @njit(inline="always")
@@ -65,17 +68,19 @@ def tracked_peak(overlap, scale, peak, max_overlap):
 
 
 @njit(inline="always")
-def contact_force(fn, nx, ny, spring, v_slide, kt, dt, mu, friction):
-    """(px, py, f, slid): the force on i of one contact, the normal force ``fn`` along n plus,
-    with ``friction``, the tangential spring's new value ``f`` along t = (-n_y, n_x) (else f = 0:
-    no torque); ``slid`` is 1 if Coulomb's limit truncated it.  Shared by the pair and the floor
-    contacts, which differ only in their velocities and in who takes the reaction."""
+def contact_force(fn, nx, ny, spring, v_slide, kt, dt, mu, friction, spring_kept):
+    """(px, py, stored, ft, slid): the force on i of one contact, the normal force ``fn`` along n
+    plus, with ``friction``, the applied tangential force ``ft`` along t = (-n_y, n_x) (else 0: no
+    torque); ``stored`` is the spring's new value, ``slid`` 1 if Coulomb's limit was reached.
+    Shared by the pair and the floor contacts, which differ only in their velocities and in who
+    takes the reaction."""
     px = fn * nx
     py = fn * ny
     f = 0.0
+    ft = 0.0
     slid = 0
     if friction:
-        f, slid = tangential_spring(spring, v_slide, kt, dt, mu, fn)
-        px -= f * ny
-        py += f * nx
-    return px, py, f, slid
+        f, ft, slid = tangential_spring(spring, v_slide, kt, dt, mu, fn, spring_kept)
+        px -= ft * ny
+        py += ft * nx
+    return px, py, f, ft, slid

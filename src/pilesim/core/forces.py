@@ -36,7 +36,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
     window_start, window_spring, scratch = boundary.window_start, boundary.window_spring, boundary.scratch
     kn, kt, mu, gamma_coef = law.kn, law.kt, law.mu, law.gamma_coef
     clip_tensile, friction, gravity, max_overlap = law.clip_tensile, law.friction, law.gravity, law.max_overlap
-    info_i, info_f = run.info_i, run.info_f
+    info_i, info_f, damping_mass, spring_kept = run.info_i, run.info_f, law.damping_mass, law.spring_kept
     n_floor, inv_spacing = floor_present.shape[0], 1.0 / spacing
     contacts, sliding = 0, 0
     floor_fx, floor_fy = 0.0, 0.0
@@ -73,12 +73,12 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
             rj = 0.5 * dj
             fn = normal_force(overlap, dvx * nx + dvy * ny, kn, gamma[i, s], clip_tensile)
             v_slide = -dvx * ny + dvy * nx - (ri * omi + rj * om[j])
-            px, py, f, slid = contact_force(fn, nx, ny, spring[i, s], v_slide, kt, dt, mu, friction)
-            # without friction f = 0 and slid = 0: these leave every value as it was
+            px, py, f, ft, slid = contact_force(fn, nx, ny, spring[i, s], v_slide, kt, dt, mu, friction, spring_kept)
+            # without friction f = ft = 0 and slid = 0: these leave every value as it was
             spring[i, s] = f
             sliding += slid
-            tqi -= ri * f
-            tq[j] -= rj * f
+            tqi -= ri * ft
+            tq[j] -= rj * ft
             contacts += 1
             fxi += px
             fyi += py
@@ -106,7 +106,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                     if first < 0:
                         first = k
                         window_start[i] = k
-                        gamma_floor = gamma_coef * math.sqrt(m[i])
+                        gamma_floor = gamma_coef * math.sqrt(m[i] if damping_mass <= 0.0 else damping_mass)
                     elif k - first + 1 > FLOOR_WINDOW:
                         return overlap_failure(info_i, info_f, i, -1, reach - abs(yi))
                     r, inv_r = distance_and_inverse(r2)
@@ -122,10 +122,10 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                     if old_start >= 0 and slot >= 0 and slot < FLOOR_WINDOW:
                         s_old = scratch[slot]
                     v_slide = -vxi * ny + vyi * nx - ri * omi
-                    px, py, f, slid = contact_force(fn, nx, ny, s_old, v_slide, kt, dt, mu, friction)
+                    px, py, f, ft, slid = contact_force(fn, nx, ny, s_old, v_slide, kt, dt, mu, friction, spring_kept)
                     window_spring[i, k - first] = f
                     sliding += slid
-                    tqi -= ri * f
+                    tqi -= ri * ft
                     contacts += 1
                     fxi += px
                     fyi += py

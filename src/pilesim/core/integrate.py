@@ -110,7 +110,7 @@ def advance(nsteps, resume, dt, grains, verlet, boundary, law, run):
             if far > 0:
                 state[Counter.REBUILD] = 1
         if state[Counter.REBUILD] == 1:
-            bad = build_verlet_list(n, grains, verlet, gamma_coef)
+            bad = build_verlet_list(n, grains, verlet, gamma_coef, law.damping_mass)
             if bad >= 0:
                 return Status.NEIGHBOUR_OVERFLOW
             state[Counter.REBUILD] = 0

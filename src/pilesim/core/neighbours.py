@@ -15,11 +15,12 @@ from .compile import KERNEL
 
 
 @njit(**KERNEL)
-def build_verlet_list(n, grains, verlet, gamma_coef):
+def build_verlet_list(n, grains, verlet, gamma_coef, damping_mass=0.0):
     """Rebuild the list for grains 0..n-1; returns -1, or the grain whose row overflowed.
 
     ``gamma_coef`` = damping_ratio * 2 sqrt(kn): the pair's dashpot is
-    gamma_coef * sqrt(m_eff), precomputed here once per pair and rebuild.
+    gamma_coef * sqrt(m_eff) (``damping_mass`` > 0: gamma_coef * sqrt(damping_mass) for every pair),
+    precomputed here once per pair and rebuild.
     On overflow the old list is left untouched.
     """
     x, y, d, m = grains.x, grains.y, grains.d, grains.m
@@ -88,7 +89,8 @@ def build_verlet_list(n, grains, verlet, gamma_coef):
                                     break
                             nbr_new[i, c_new] = j
                             spring_new[i, c_new] = s_old
-                            gamma_new[i, c_new] = gamma_coef * math.sqrt(mi * m[j] / (mi + m[j]))
+                            m_damp = mi * m[j] / (mi + m[j]) if damping_mass <= 0.0 else damping_mass
+                            gamma_new[i, c_new] = gamma_coef * math.sqrt(m_damp)
                             c_new += 1
                     j = cell_next[j]
         count_new[i] = c_new

@@ -134,6 +134,11 @@ class ContactLaw(NamedTuple):
     friction: bool
     gravity: float
     max_overlap: float
+    #: 0: each contact's dashpot from its own m_eff; > 0: one gamma_coef * sqrt(damping_mass) for all
+    damping_mass: float
+    #: False: the stored spring is truncated at the Coulomb limit; True: only the applied force is
+    #: capped (the paper's Eq. 2 and 4 as printed), the stored spring keeps its value
+    spring_kept: bool
 
 
 class RunState(NamedTuple):

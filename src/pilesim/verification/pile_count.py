@@ -10,6 +10,7 @@ that way.
 from __future__ import annotations
 
 import dataclasses
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -50,16 +51,63 @@ CHOICES: dict[str, tuple[str, object]] = {
     "clip_tensile": ("tensile normal force clipped, F_n = max(F_n, 0)", lambda L: ({"clip_tensile": True}, {})),
     "sizes_narrow": ("diameters uniform in [0.99, 1.01]", lambda L: ({"diameter_min": 0.99, "diameter_max": 1.01}, {})),
     "sizes_wide": ("diameters uniform in [0.8, 1.2]", lambda L: ({"diameter_min": 0.8, "diameter_max": 1.2}, {})),
+    # the readings of the paper's text (docs/model.md, "Readings of the paper"), each alone
+    "stack_units": (
+        "k_n, k_t in units of the weight of a complete stack, N_stack(L) = L(L+1)/2 grains",
+        lambda L: ({"kn": 1000.0 * stack_grains(L), "kt": 750.0 * stack_grains(L)}, {}),
+    ),
+    "tangential_printed": (
+        "Eqs. (2) and (4) as printed: the applied force capped, the stored spring kept",
+        lambda L: ({"tangential_law": "printed"}, {}),
+    ),
+    "damping_lightest": (
+        "one gamma_c for every contact, from the lightest grain's mass",
+        lambda L: ({"damping_mass": "lightest"}, {}),
+    ),
+    "damping_heaviest": ("one gamma_c for every contact, from m_max", lambda L: ({"damping_mass": "heaviest"}, {})),
+    "dispersion_sd": (
+        "5 % as the standard deviation: d uniform in [1 - 0.05 sqrt 3, 1 + 0.05 sqrt 3]",
+        lambda L: ({"diameter_min": 1.0 - 0.05 * 3**0.5, "diameter_max": 1.0 + 0.05 * 3**0.5}, {}),
+    ),
 }
+#: the candidates of the calibration rule (docs/reproduction.md), the default first
+READINGS = (
+    "default",
+    "stack_units",
+    "tangential_printed",
+    "damping_lightest",
+    "damping_heaviest",
+    "dispersion_sd",
+    "clip_tensile",
+)
+
+
+def stack_grains(length: float) -> int:
+    """Grains of a complete stack in a triangular lattice on a base of L grains of diameter d:
+    rows of L, L - 1, ..., 1 (docs/model.md, "Readings of the paper")."""
+    base = int(round(length))
+    return base * (base + 1) // 2
 
 
 def deposit_counts(length: float, piles: int, choice: str, seed: int) -> list[int]:
     """N of piles 0..piles-1 at L deposited under one named choice."""
+    return [r["N"] for r in deposit_records(length, piles, choice, seed)]
+
+
+def deposit_records(length: float, piles: int, choice: str, seed: int) -> list[dict]:
+    """Piles 0..piles-1 at L deposited under one named choice: N, whether each reached the bank's
+    static equilibrium, and its wall time on one core."""
     _, overrides = CHOICES[choice]
     physics, protocol = overrides(float(length))
     params = Params.from_dict(physics)
     prot = DepositionProtocol.from_dict(protocol)
-    return [deposit(float(length), seed, params, prot, pile_id=k).n for k in range(piles)]
+    out = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # an unrelaxed pile is counted, not warned
+        for k in range(piles):
+            pile = deposit(float(length), seed, params, prot, pile_id=k)
+            out.append({"N": pile.n, "equilibrium": bool(pile.meta["equilibrium"]), "wall_s": pile.timing["wall_s"]})
+    return out
 
 
 def pile_count_study(lengths, piles, choices=None, seed: int = 2010) -> pd.DataFrame:
@@ -69,9 +117,11 @@ def pile_count_study(lengths, piles, choices=None, seed: int = 2010) -> pd.DataF
         choices = ["default", *choices]
     rows = []
     for length, n_piles in zip(lengths, piles):
-        base = np.array(deposit_counts(length, n_piles, "default", seed), float)
+        default = deposit_records(length, n_piles, "default", seed)
+        base = np.array([r["N"] for r in default], float)
         for choice in choices:
-            n = base if choice == "default" else np.array(deposit_counts(length, n_piles, choice, seed), float)
+            records = default if choice == "default" else deposit_records(length, n_piles, choice, seed)
+            n = np.array([r["N"] for r in records], float)
             shift = n - base
             se_shift = float(np.std(shift, ddof=1) / np.sqrt(n.size)) if n.size > 1 else float("nan")
             rows.append(
@@ -85,6 +135,8 @@ def pile_count_study(lengths, piles, choices=None, seed: int = 2010) -> pd.DataF
                     "shift": float(shift.mean()),
                     "shift_se": se_shift,
                     "shift_percent": float(100.0 * shift.mean() / base.mean()),
+                    "unrelaxed": sum(not r["equilibrium"] for r in records),
+                    "cpu_s_per_pile": float(np.mean([r["wall_s"] for r in records])),
                 }
             )
     return pd.DataFrame(rows)
