@@ -265,9 +265,7 @@ def test_the_printed_tangential_law_caps_the_applied_force_and_keeps_the_spring(
 def test_a_disk_sent_sliding_rolls_at_two_thirds_under_either_tangential_law(law):
     # while it slides the applied force is mu F_n under both laws, so the slip-to-roll answer holds
     d, mu, v0, big = D_LARGE, 0.5, 0.6, 2000.0
-    sim = Simulation(
-        [[0.0, 0.5 * d], [0.0, -0.5 * big]], [d, big], params=Params(mu=mu, dt=2.5e-4, tangential_law=law)
-    )
+    sim = Simulation([[0.0, 0.5 * d], [0.0, -0.5 * big]], [d, big], params=Params(mu=mu, dt=2.5e-4, tangential_law=law))
     sim.fix_grains([1])
     sim.run(3.0)
     sim.set_velocities([[v0, 0.0], [0.0, 0.0]], [0.0, 0.0])

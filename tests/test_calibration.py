@@ -1,0 +1,66 @@
+"""The calibration rule of docs/reproduction.md on synthetic piles: every branch of its verdict."""
+
+import pandas as pd
+import pytest
+
+from pilesim.verification.calibration import MAX_STUDY_S, summary, verdict
+
+PAPER = {25.0: (30.0, 10.0), 50.0: (190.0, 30.0)}
+
+
+def records(means: dict[str, tuple[float, float]], unrelaxed=(), wall=None):
+    """Four piles per (choice, L) around the given N25, N50 (+-1), each relaxed unless named."""
+    rows = []
+    for choice, (n25, n50) in means.items():
+        for length, n in ((25.0, n25), (50.0, n50)):
+            for k, dn in enumerate((-1, 1, -1, 1)):
+                rows.append(
+                    {
+                        "choice": choice,
+                        "L": length,
+                        "pile": k,
+                        "N": n + dn,
+                        "equilibrium": choice not in unrelaxed,
+                        "wall_s": (wall or {}).get(choice, 1.0),
+                    }
+                )
+    return pd.DataFrame(rows)
+
+
+def decide(means, **kwargs):
+    return verdict(summary(records(means, **kwargs)), PAPER, default_study_s=1000.0).set_index("choice")
+
+
+def test_the_summary_pairs_each_candidate_with_the_default_piles():
+    t = summary(records({"default": (49, 235), "clip_tensile": (36, 212)})).set_index(["choice", "L"])
+    assert t.at[("clip_tensile", 25.0), "N_mean"] == 36 and t.at[("clip_tensile", 25.0), "shift"] == -13
+    assert t.at[("clip_tensile", 25.0), "shift_se"] == 0.0  # the same pile-to-pile pattern: exact pairing
+    assert t.at[("default", 50.0), "N_se"] == pytest.approx((4 / 3) ** 0.5 / 2)  # sd of -1, 1, -1, 1 over sqrt 4
+
+
+def test_outside_the_spread_at_one_size_fails_and_says_where():
+    d = decide({"default": (49, 235), "clip_tensile": (36, 212)})
+    assert not d.at["default", "passes"] and "L = 25, 50" in d.at["default", "why_not"]
+    assert d.at["clip_tensile", "passes"] and d.at["clip_tensile", "chosen"]
+
+
+def test_an_unrelaxed_pile_fails_a_candidate_whose_n_is_right():
+    d = decide({"default": (49, 235), "tangential_printed": (30, 190)}, unrelaxed=("tangential_printed",))
+    assert not d.at["tangential_printed", "passes"] and "not at rest" in d.at["tangential_printed", "why_not"]
+    assert not d["chosen"].any()  # nothing passes: the default stays
+
+
+def test_the_nearest_wins_and_a_tie_goes_to_the_more_literal_reading():
+    d = decide({"default": (49, 235), "clip_tensile": (31, 191), "damping_lightest": (38, 200)})
+    assert d.at["clip_tensile", "chosen"]  # Z 0.10 against 0.57
+    d = decide({"default": (49, 235), "clip_tensile": (31, 191), "damping_lightest": (32, 192)})
+    assert d.at["damping_lightest", "chosen"]  # Z within 0.1 of the best: the more literal reading
+    assert d.at["damping_lightest", "Z"] - d.at["clip_tensile", "Z"] < 0.1
+
+
+def test_a_candidate_too_costly_for_the_study_is_taken_only_if_nothing_cheaper_passes():
+    slow = {"stack_units": 100.0}
+    d = decide({"default": (49, 235), "stack_units": (30, 190), "clip_tensile": (36, 212)}, wall=slow)
+    assert d.at["stack_units", "study_s"] > MAX_STUDY_S and d.at["clip_tensile", "chosen"]
+    d = decide({"default": (49, 235), "stack_units": (30, 190), "clip_tensile": (45, 212)}, wall=slow)
+    assert d.at["stack_units", "chosen"]
