@@ -151,3 +151,26 @@ def test_refinement_reads_sigma_h_of_the_coarse_discharges():
     w, sigma = coarse_sigma(d, 10.0)
     assert list(w) == [1.0, 2.0]
     assert sigma == pytest.approx([0.2, 0.0])
+
+
+def test_a_peak_fit_the_data_cannot_carry_is_flagged_not_resolved():
+    # on a 0.5 grid: a Gaussian of sd 0.15 (FWHM 0.35) lives between two widths; one twice as high
+    # as every measured sigma is a spike through one point; a centre outside its own interval is
+    # not located.  A fit of sd 0.4 (FWHM 0.94) with a height inside the errors passes.
+    from pilesim.analysis.fits import NOT_RESOLVED, PeakFit, resolution_flag
+
+    w = np.arange(2.0, 6.01, 0.5)
+    sigma = 0.05 + 0.1 * np.exp(-0.5 * ((w - 4.0) / 0.4) ** 2)
+    err = np.full_like(w, 0.005)
+
+    def fit(width=0.4, amplitude=0.1, centre=4.0):
+        return PeakFit("gaussian", amplitude, centre, width, 0.05, 1.0, True, 2.0, 6.0)
+
+    assert resolution_flag(w, sigma, fit(), 3.9, 4.1, err) == ""
+    narrow = resolution_flag(w, sigma, fit(width=0.15), 3.9, 4.1, err)
+    assert narrow.startswith(NOT_RESOLVED) and "full width" in narrow
+    high = resolution_flag(w, sigma, fit(amplitude=0.3), 3.9, 4.1, err)
+    assert high.startswith(NOT_RESOLVED) and "height" in high
+    assert resolution_flag(w, sigma, fit(amplitude=0.108), 3.9, 4.1, err) == ""  # within two errors
+    outside = resolution_flag(w, sigma, fit(centre=4.12), 3.9, 4.1, err)
+    assert outside.startswith(NOT_RESOLVED) and "interval" in outside

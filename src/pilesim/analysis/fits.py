@@ -272,17 +272,23 @@ def critical_width(
     alpha = 0.5 * (1 - confidence)
     lo, hi = np.quantile(good, [alpha, 1 - alpha]) if good.size >= 20 else (np.nan, np.nan)
     se = float(np.std(good, ddof=1)) if good.size > 1 else np.nan
-    flag = peak_flag(w, sigma, f, float(lo), float(hi))
+    flag = peak_flag(w, sigma, f, float(lo), float(hi), sigma_err)
     return CriticalWidth(f, centres, float(lo), float(hi), se, flag, applied)
 
 
-def peak_flag(w, sigma, fit: PeakFit, lo: float, hi: float) -> str:
+#: the start of every flag of a fit the data cannot carry (docs/model.md, "Statistics and figures")
+NOT_RESOLVED = "peak not resolved"
+
+
+def peak_flag(w, sigma, fit: PeakFit, lo: float, hi: float, sigma_err=None) -> str:
     """Why a peak fit is not a w_c, or "" when it is one.
 
     A fitted centre more than one grid step (plus half its own bootstrap interval, the wander of a
     noisy maximum) from the sampled maximum of sigma(w) sits where sigma has no peak (e.g. on the
     flat clogging side, when the window reaches past a noisy maximum); a bootstrap interval wider
-    than the fitted window means the data do not locate the peak.
+    than the fitted window means the data do not locate the peak.  And a fit the data cannot carry
+    (:data:`NOT_RESOLVED`): its full width at half maximum below the grid spacing at its centre, higher than the largest
+    measured sigma by more than two of its errors, or centred outside its own interval.
     """
     if not fit.ok:
         return "no peak inside the fitted range"
@@ -307,6 +313,33 @@ def peak_flag(w, sigma, fit: PeakFit, lo: float, hi: float) -> str:
         )
     if hi - lo > fit.w_hi - fit.w_lo + 1e-9:
         return f"interval [{lo:.2f}, {hi:.2f}] is wider than the fitted window [{fit.w_lo:g}, {fit.w_hi:g}]"
+    return resolution_flag(w, sigma, fit, lo, hi, sigma_err, good)
+
+
+def resolution_flag(w, sigma, fit: PeakFit, lo: float, hi: float, sigma_err=None, good=None) -> str:
+    """:data:`NOT_RESOLVED` and why, or "": the three checks of :func:`peak_flag` on the points used."""
+    grid = np.unique(w)
+    near = np.abs(grid - fit.centre)
+    order = np.argsort(near)
+    spacing = float(abs(grid[order[1]] - grid[order[0]])) if grid.size > 1 else 1.0
+    # the full width at half maximum: a peak narrower than one step lives between two widths
+    fwhm = abs(fit.width) * (2.0 * math.sqrt(2.0 * math.log(2.0)) if fit.model == "gaussian" else 2.0)
+    if fwhm < spacing - 1e-9:
+        return f"{NOT_RESOLVED}: its full width at half maximum {fwhm:.3f} is below the grid spacing {spacing:g}"
+    height = float(fit.curve(np.array([fit.centre]))[0])
+    top = int(np.argmax(sigma))
+    err = 0.0
+    if sigma_err is not None:
+        e = np.asarray(sigma_err, float)
+        e = e[good] if good is not None and e.shape == good.shape else e
+        err = float(e[top]) if e.shape == sigma.shape and np.isfinite(e[top]) else 0.0
+    if height > sigma[top] + 2.0 * err + 1e-12:
+        return (
+            f"{NOT_RESOLVED}: its height {height:.3f} is above the largest measured sigma {sigma[top]:.3f} "
+            f"by more than two errors ({err:.3f})"
+        )
+    if not lo - 1e-9 <= fit.centre <= hi + 1e-9:
+        return f"{NOT_RESOLVED}: centre {fit.centre:.3f} outside its own interval [{lo:.3f}, {hi:.3f}]"
     return ""
 
 
