@@ -110,8 +110,8 @@ def test_regime_boundaries_and_the_extrapolation(table):
 
 
 def test_the_qualitative_statements_are_measured(table):
-    steepens = row(table, "d(drop width")
-    assert steepens["pilesim"] < 0 and steepens["pilesim_hi"] < 0 and steepens["verdict"] == cmp.AGREES
+    # two sizes cannot carry the extrapolation of the drop width (a + b/L): not run
+    assert row(table, "drop width of <h>/L at L -> inf")["verdict"] == cmp.NOT_RUN
     moves = row(table, "d(w at the sigma_h maximum)")
     assert moves["pilesim"] > 0 and moves["verdict"] == cmp.AGREES
     grows = row(table, "d w_c")
@@ -354,3 +354,19 @@ def test_the_summary_names_each_widening_with_its_lengths():
     assert "widened 1.4x at L = 25, 50, 2.1x at L = 75, 100 about each estimate" in widening_note(per_l)
     assert "widened 1.4x about" in widening_note(per_l.assign(error_scale=1.4))
     assert widening_note(per_l.assign(error_scale=1.0)) == ""
+
+
+@pytest.mark.parametrize(
+    "limit, noise, verdict",
+    [(0.0, 0.02, cmp.AGREES), (0.75, 0.02, cmp.DIFFERS), (0.0, 2.0, cmp.INCONCLUSIVE)],
+)
+def test_a_step_in_the_limit_agrees_a_drop_that_levels_off_differs_and_noise_is_not_shown(limit, noise, verdict):
+    # drop width = limit + 40 / L at the paper's five sizes, replicates scattered by ``noise``
+    lengths = [25.0, 50.0, 75.0, 100.0, 125.0]
+    drops = [limit + 40.0 / L for L in lengths]
+    rng = np.random.default_rng(1)
+    reps = [list(np.asarray(d) + noise * rng.standard_normal(200)) for d in drops]
+    entry = {"name": "mean_height_steepens", "sign": -1, "what": "tends to a step"}
+    r = cmp.step_row(entry, lengths, drops, reps, 100, 0.95)
+    assert r["verdict"] == verdict
+    assert r["pilesim"] == pytest.approx(limit, abs=1e-9)

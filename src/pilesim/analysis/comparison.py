@@ -9,6 +9,8 @@ z = (pilesim - paper) / sqrt(se_pilesim^2 + se_paper^2), and a verdict:
 - for a trend the paper states (a sign): ``agrees`` when pilesim's interval of the trend lies on the
   paper's side of zero, ``differs`` when it lies on the other side, ``inconclusive`` when it
   contains zero;
+- for "<h>/L tends to a step": its drop width extrapolated to L -> inf (:func:`step_row`), which
+  can answer ``inconclusive`` (not shown) as well as ``agrees`` and ``differs``;
 - ``not run at this configuration`` when the study has no data for it (a size not run, too few
   sizes for a trend, no extrapolation);
 - ``not judged: fewer than 5 piles`` for a value measured over too few piles for its standard error
@@ -213,6 +215,44 @@ def _trend_row(entry, quantity, value, replicates, per_length: str, samples, con
     return row
 
 
+def step_fit(lengths, drops) -> tuple[float, float]:
+    """(a, b) of drop width = a + b / L, least squares over the sizes with a drop (NaN if < 3)."""
+    x, y = 1.0 / np.asarray(lengths, float), np.asarray(drops, float)
+    good = np.isfinite(y)
+    if good.sum() < 3:
+        return np.nan, np.nan
+    b, a = np.polyfit(x[good], y[good], 1)
+    return float(a), float(b)
+
+
+def step_row(entry, lengths, drops, drop_reps, samples, confidence) -> dict:
+    """ "<h>/L tends to a step": its drop width extrapolated to L -> inf (a + b/L, the fit on every
+    pile-resampled replicate giving the interval).  ``agrees``: the limit's interval contains 0 and
+    the drop narrows (b's interval above 0); ``differs``: the limit's interval lies above 0 (the drop
+    levels off at a finite width); ``inconclusive`` (not shown) otherwise."""
+    per = "drop width per L: " + ", ".join(f"{L:g}: {x:.2f}" for L, x in zip(lengths, drops))
+    quantity = "drop width of <h>/L at L -> inf (a + b/L)"
+    a, b = step_fit(lengths, drops)
+    fits = np.array([step_fit(lengths, col) for col in np.array(drop_reps).T]) if len(drop_reps) else np.empty((0, 2))
+    fits = fits[np.all(np.isfinite(fits), axis=1)] if fits.size else fits
+    if not np.isfinite(a) or len(fits) < 20:
+        return _row(quantity, np.nan, entry, np.nan, np.nan, np.nan, np.nan, samples, per, verdict=NOT_RUN)
+    alpha = 0.5 * (1.0 - confidence)
+    lo, hi = (float(q) for q in np.quantile(fits[:, 0], [alpha, 1.0 - alpha]))
+    b_lo = float(np.quantile(fits[:, 1], alpha))
+    if lo <= 0.0 <= hi and b_lo > 0.0:
+        verdict = AGREES
+    elif lo > 0.0:
+        verdict = DIFFERS
+    else:
+        verdict = INCONCLUSIVE
+    se = float(np.std(fits[:, 0], ddof=1))
+    note = f"{per}; b = {b:.3g} (lower {100 * (1 - alpha):.1f} % bound {b_lo:.3g})"
+    row = _row(quantity, np.nan, entry, a, lo, hi, se, samples, note, verdict=verdict)
+    row["z"] = a / se if se > 0 else np.nan
+    return row
+
+
 def statement_rows(
     paper: dict,
     discharges: pd.DataFrame,
@@ -236,10 +276,7 @@ def statement_rows(
         picks = length_picks(h.shape[0], replicates, seed, length)
         drop_reps.append([drop_width(widths, np.nanmean(h[p], axis=0)) for p in picks])
     entry = entries["mean_height_steepens"]
-    per = "drop width per L: " + ", ".join(f"{L:g}: {x:.2f}" for L, x in zip(lengths, drops))
-    reps = [_slope(lengths, col) for col in np.array(drop_reps).T] if len(lengths) >= 2 else []
-    value = _slope(lengths, drops) if len(lengths) >= 2 else np.nan
-    rows.append(_trend_row(entry, "d(drop width of <h>/L)/dL", value, reps, per, samples, confidence))
+    rows.append(step_row(entry, lengths, drops, drop_reps, samples, confidence))
 
     # the sigma_h peak moves right: the sampled maximum per L, and per bootstrap replicate
     entry = entries["peak_moves_right"]
@@ -267,7 +304,7 @@ def statement_rows(
         rows.append(_row("d w_c / d(1/L)", np.nan, entry, np.nan, np.nan, np.nan, np.nan, samples, "", verdict=NOT_RUN))
     for row, e in zip(rows[-3:], (entries["mean_height_steepens"], entries["peak_moves_right"], entry)):
         row["quantity"] = f"{row['quantity']}: {e['what']}"
-        row["paper"] = float(e["sign"])
+        row["paper"] = 0.0 if e["name"] == "mean_height_steepens" else float(e["sign"])
     return rows
 
 

@@ -30,7 +30,7 @@ critical_width_infinity: {value: 5.0, error: 0.1, error_kind: standard_error}
 # The qualitative statements, each with the sign of the trend the paper states.
 statements:
   - {name: mean_height_steepens, sign: -1,
-     what: "<h>/L tends to a step as L grows: the width of its drop (90 % to 10 % of the clogged plateau) shrinks with L"}
+     what: "<h>/L tends to a step as L grows: the width of its drop (90 % to 10 % of the clogged plateau), a + b/L, goes to 0"}
   - {name: peak_moves_right, sign: 1,
      what: "the sigma_h peak (its sampled maximum) moves to larger w as L grows"}
   - {name: critical_width_grows, sign: -1,
