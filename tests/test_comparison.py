@@ -22,6 +22,7 @@ def test_the_paper_file_holds_every_reported_number_with_its_citation():
         "mean_height_steepens",
         "peak_moves_right",
         "critical_width_grows",
+        "exponential_tails",
     }
 
 
@@ -370,3 +371,19 @@ def test_a_step_in_the_limit_agrees_a_drop_that_levels_off_differs_and_noise_is_
     r = cmp.step_row(entry, lengths, drops, reps, 100, 0.95)
     assert r["verdict"] == verdict
     assert r["pilesim"] == pytest.approx(limit, abs=1e-9)
+
+
+def test_exponential_tails_below_w1_agree_and_a_power_law_differs():
+    # the synthetic study's avalanches are all 100 (every collapse the same): no law fits better than
+    # the other there; draws from each law decide
+    rng = np.random.default_rng(5)
+    rows = []
+    for law, length in (("exp", 25.0), ("pow", 50.0)):
+        for w in (1.5, 2.0, 2.5, 3.5):
+            sizes = rng.geometric(1 / 10.0, 300) if law == "exp" else np.floor(rng.pareto(1.2, 300) + 1)
+            rows += [{"L": length, "w": w, "avalanche_size": int(s), "pile_id": k} for k, s in enumerate(sizes)]
+    r = pd.DataFrame(cmp.tail_rows(PAPER, pd.DataFrame(rows))).set_index("L")
+    assert r.at[25.0, "verdict"] == cmp.AGREES and r.at[25.0, "pilesim"] == 1.0
+    assert r.at[50.0, "verdict"] == cmp.DIFFERS
+    assert "3.5" not in r.at[25.0, "note"]  # only the widths below the paper's w1 = 2.9
+    assert r.at[25.0, "paper_reads"] == "exponential"

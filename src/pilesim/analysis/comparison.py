@@ -26,6 +26,7 @@ import pandas as pd
 from scipy.stats import norm
 
 from .statistics import height_matrix, length_picks
+from .tails import tails
 
 NOT_RUN = "not run at this configuration"
 AGREES, DIFFERS, INCONCLUSIVE = "agrees", "differs", "inconclusive"
@@ -73,6 +74,8 @@ def _row(quantity, length, entry, value, lo, hi, se, samples, note="", verdict=N
         "z": z,
         "verdict": verdict,
         "note": note,
+        # what the paper says, where it is words rather than a number or a sign (else "")
+        "paper_reads": "",
     }
 
 
@@ -305,6 +308,46 @@ def statement_rows(
     for row, e in zip(rows[-3:], (entries["mean_height_steepens"], entries["peak_moves_right"], entry)):
         row["quantity"] = f"{row['quantity']}: {e['what']}"
         row["paper"] = 0.0 if e["name"] == "mean_height_steepens" else float(e["sign"])
+    rows[-3]["paper_reads"] = "0 (a step)"
+    return rows
+
+
+def tail_rows(paper: dict, discharges: pd.DataFrame) -> list[dict]:
+    """F(s) below w1 "follows a single exponential law": per L, the exponential against the power law
+    (:mod:`pilesim.analysis.tails`) at every width below the paper's w1 with enough avalanches.
+    ``agrees`` when the exponential is preferred (AIC by at least 2) at every such width, ``differs``
+    when the power law is at any, ``inconclusive`` otherwise; the value is the share of widths
+    preferring the exponential, the note each width's AIC difference (positive: exponential)."""
+    entry = {e["name"]: e for e in paper["statements"]}["exponential_tails"]
+    below = float(entry["below_w"])
+    rows = []
+    fits = tails(discharges[discharges["w"] < below - 1e-9]) if len(discharges) else pd.DataFrame()
+    for length in sorted(discharges["L"].unique()) if len(discharges) else []:
+        f = fits[(fits["L"] == length) & (fits["preferred"] != "too few avalanches")] if len(fits) else fits
+        quantity = f"F(s) below w = {below:g}, exponential against power law: {entry['what']}"
+        samples = int(discharges[(discharges["L"] == length) & (discharges["w"] < below - 1e-9)].shape[0])
+        if not len(f):
+            rows.append(_row(quantity, float(length), {}, np.nan, np.nan, np.nan, np.nan, samples, verdict=NOT_RUN))
+            continue
+        prefers = f["preferred"].to_numpy()
+        verdict = (
+            AGREES if (prefers == "exponential").all() else DIFFERS if (prefers == "power law").any() else INCONCLUSIVE
+        )
+        note = "delta AIC per w: " + ", ".join(f"{w:g}: {d:+.1f}" for w, d in zip(f["w"], f["delta_aic"]))
+        row = _row(
+            quantity,
+            float(length),
+            {},
+            float((prefers == "exponential").mean()),
+            np.nan,
+            np.nan,
+            np.nan,
+            samples,
+            note,
+            verdict=verdict,
+        )
+        row["paper"], row["paper_reads"] = 1.0, "exponential"
+        rows.append(row)
     return rows
 
 
@@ -325,6 +368,7 @@ def paper_comparison(
     rows += boundary_rows(paper, boundaries, confidence)
     rows.append(critical_row(paper, critical, peaks, confidence))
     rows += statement_rows(paper, discharges, heights, sigma_reps, critical, replicates, confidence, seed)
+    rows += tail_rows(paper, discharges)
     return pd.DataFrame(rows)
 
 
@@ -346,7 +390,7 @@ def comparison_markdown(table: pd.DataFrame, paper: dict, confidence: float) -> 
     lines = []
     for _, r in table.iterrows():
         paper_cell = (
-            ("+" if r["paper"] > 0 else "−") + " (trend)"
+            r.get("paper_reads") or (("+" if r["paper"] > 0 else "−") + " (trend)")
             if r["paper_error_kind"] == ""
             else f"{_num(r['paper'])} ± {_num(r['paper_error'])} ({r['paper_error_kind']})"
         )

@@ -35,3 +35,5 @@ statements:
      what: "the sigma_h peak (its sampled maximum) moves to larger w as L grows"}
   - {name: critical_width_grows, sign: -1,
      what: "w_c(L) grows with L (the slope of w_c against 1/L is negative)"}
+  - {name: exponential_tails, sign: 1, below_w: 2.9,
+     what: "F(s) follows a single exponential law over its whole range (Sec. III, Fig. 2)"}
