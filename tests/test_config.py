@@ -328,7 +328,8 @@ def test_figs_1_and_2_show_the_papers_size_when_it_is_run_else_the_largest():
 
 
 @pytest.mark.parametrize(
-    "name", ["config.yaml", "test.yaml", "midsize.yaml", "paper.yaml", "refined.yaml", "paper_uniform.yaml"]
+    "name",
+    ["config.yaml", "test.yaml", "midsize.yaml", "paper.yaml", "refined.yaml", "paper_uniform.yaml", "precision.yaml"],
 )
 def test_every_shipped_configuration_is_valid(name):
     # as Snakemake reads them: the file updates the default configuration key by key
