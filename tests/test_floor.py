@@ -85,3 +85,12 @@ def test_touched_range_is_exactly_the_sites_within_reach():
             assert within.size == kmax - kmin + 1  # one run of sites
             touching += 1
     assert touching > 1000  # the sample really exercises contacts
+
+
+@pytest.mark.parametrize("w, gap", [(4.0, 3.9), (4.25, 4.3), (4.5, 4.5), (4.75, 4.7), (1.0, 0.9), (0.0, 0.0)])
+def test_the_hole_as_built_is_the_gap_between_the_remaining_disks_edges(w, gap):
+    # sites every 0.1 from -12.5; those with |x| < w/2 removed: at w = 4.25 the innermost left are at
+    # +-2.2, whose edges (radius 0.05) leave 4.3 free
+    from pilesim import Floor
+
+    assert Floor(25.0, w).gap == pytest.approx(gap, abs=1e-9)

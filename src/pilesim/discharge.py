@@ -90,7 +90,7 @@ class DischargeResult:
     ``stopped_by``: 'equilibrium' or 'cap'; ``arch``: pile grain indices of
     the blocking arch (left to right) or None; ``grains``: the final grains
     (``grain`` is the index in the bank pile); ``wall_s``: its wall time (not
-    part of :meth:`row`)."""
+    part of :meth:`row`); ``hole_gap``: the hole as built (:attr:`Floor.gap`)."""
 
     length: float
     hole_width: float
@@ -104,6 +104,7 @@ class DischargeResult:
     arch: np.ndarray | None
     grains: pd.DataFrame
     wall_s: float
+    hole_gap: float = float("nan")
 
     @property
     def arch_span(self) -> float:
@@ -124,6 +125,7 @@ class DischargeResult:
             "pile_id": self.pile_id,
             "L": self.length,
             "w": self.hole_width,
+            "hole_gap": self.hole_gap,
             "avalanche_size": self.avalanche_size,
             "side_losses": self.side_losses,
             "centre_height": self.centre_height,
@@ -239,4 +241,5 @@ def discharge(
         arch=arch,
         grains=grains,
         wall_s=time.perf_counter() - wall0,
+        hole_gap=floor.gap,
     )

@@ -199,6 +199,22 @@ class Floor:
 
         return self.x_left + self.grain_diameter * np.arange(self.n_sites)
 
+    @property
+    def gap(self) -> float:
+        """The hole as built: the free gap between the edges of the innermost floor disks that remain
+        on either side of x = 0 (0 without a hole; the floor's length if none remains).  Only sites
+        are removed, so on the d/10 lattice it is w - 0.1 at a whole w, w at x.5, w + 0.05 at x.25
+        and w - 0.05 at x.75 (docs/model.md, "Discharge")."""
+        import numpy as np
+
+        if self.hole_width <= 0:
+            return 0.0
+        x = self.site_x()[self.present().astype(bool)]
+        left, right = x[x < 0], x[x > 0]
+        if not left.size or not right.size:
+            return float(self.length)
+        return float(right.min() - left.max() - self.grain_diameter)
+
     def present(self):
         """uint8 mask of the lattice sites that still hold a floor grain."""
         import numpy as np
