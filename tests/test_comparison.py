@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 from pilesim.analysis import comparison as cmp
-from pilesim.analysis import fits, statistics
+from pilesim.analysis import fits, statements, statistics, verdicts
 from pilesim.io import paper_values_path, read_yaml
 
 PAPER = read_yaml(paper_values_path())
@@ -122,9 +122,9 @@ def test_the_qualitative_statements_are_measured(table):
 def test_a_trend_against_the_paper_differs_and_a_flat_one_is_inconclusive():
     entry = {"name": "x", "sign": 1, "what": "grows"}
     rng = np.random.default_rng(0)
-    assert cmp._trend_row(entry, "q", -1.0, rng.normal(-1, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.DIFFERS
-    assert cmp._trend_row(entry, "q", 0.0, rng.normal(0, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.INCONCLUSIVE
-    assert cmp._trend_row(entry, "q", 1.0, rng.normal(1, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.AGREES
+    assert verdicts.trend_row(entry, "q", -1.0, rng.normal(-1, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.DIFFERS
+    assert verdicts.trend_row(entry, "q", 0.0, rng.normal(0, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.INCONCLUSIVE
+    assert verdicts.trend_row(entry, "q", 1.0, rng.normal(1, 0.1, 200), "", 1, 0.95)["verdict"] == cmp.AGREES
 
 
 def test_too_few_piles_are_not_judged_and_five_are():
@@ -162,11 +162,11 @@ def test_a_falling_trend_agrees_with_a_paper_that_states_a_fall_and_differs_from
     rng = np.random.default_rng(2)
     falling = rng.normal(-1.0, 0.1, 200)
     fall, rise = {"name": "x", "sign": -1, "what": "falls"}, {"name": "x", "sign": 1, "what": "rises"}
-    assert cmp._trend_row(fall, "q", -1.0, falling, "", 1, 0.95)["verdict"] == cmp.AGREES
-    assert cmp._trend_row(rise, "q", -1.0, falling, "", 1, 0.95)["verdict"] == cmp.DIFFERS
-    assert cmp._trend_row(fall, "q", 1.0, -falling, "", 1, 0.95)["verdict"] == cmp.DIFFERS
+    assert verdicts.trend_row(fall, "q", -1.0, falling, "", 1, 0.95)["verdict"] == cmp.AGREES
+    assert verdicts.trend_row(rise, "q", -1.0, falling, "", 1, 0.95)["verdict"] == cmp.DIFFERS
+    assert verdicts.trend_row(fall, "q", 1.0, -falling, "", 1, 0.95)["verdict"] == cmp.DIFFERS
     # fewer than 20 replicates: no interval, no verdict
-    assert cmp._trend_row(fall, "q", -1.0, falling[:19], "", 1, 0.95)["verdict"] == cmp.NOT_RUN
+    assert verdicts.trend_row(fall, "q", -1.0, falling[:19], "", 1, 0.95)["verdict"] == cmp.NOT_RUN
 
 
 def test_a_w_c_inf_away_from_the_papers_differs():
@@ -233,8 +233,8 @@ def test_the_markdown_has_a_row_per_quantity(table):
 def test_drop_width_of_a_linear_ramp():
     # from 1 at w = 1 to 0 at w = 3: 90 % at 1.2, 10 % at 2.8
     w = np.linspace(1, 3, 21)
-    assert cmp.drop_width(w, 1 - (w - 1) / 2) == pytest.approx(1.6)
-    assert np.isnan(cmp.drop_width(w, np.ones_like(w)))  # no drop
+    assert statements.drop_width(w, 1 - (w - 1) / 2) == pytest.approx(1.6)
+    assert np.isnan(statements.drop_width(w, np.ones_like(w)))  # no drop
 
 
 # ---------------------------------------------------------------------- peak fits (issue: negative bases, false w_c)
@@ -368,7 +368,7 @@ def test_a_step_in_the_limit_agrees_a_drop_that_levels_off_differs_and_noise_is_
     rng = np.random.default_rng(1)
     reps = [list(np.asarray(d) + noise * rng.standard_normal(200)) for d in drops]
     entry = {"name": "mean_height_steepens", "sign": -1, "what": "tends to a step"}
-    r = cmp.step_row(entry, lengths, drops, reps, 100, 0.95)
+    r = statements.step_row(entry, lengths, drops, reps, 100, 0.95)
     assert r["verdict"] == verdict
     assert r["pilesim"] == pytest.approx(limit, abs=1e-9)
 
@@ -382,7 +382,7 @@ def test_exponential_tails_below_w1_agree_and_a_power_law_differs():
         for w in (1.5, 2.0, 2.5, 3.5):
             sizes = rng.geometric(1 / 10.0, 300) if law == "exp" else np.floor(rng.pareto(1.2, 300) + 1)
             rows += [{"L": length, "w": w, "avalanche_size": int(s), "pile_id": k} for k, s in enumerate(sizes)]
-    r = pd.DataFrame(cmp.tail_rows(PAPER, pd.DataFrame(rows))).set_index("L")
+    r = pd.DataFrame(statements.tail_rows(PAPER, pd.DataFrame(rows))).set_index("L")
     assert r.at[25.0, "verdict"] == cmp.AGREES and r.at[25.0, "pilesim"] == 1.0
     assert r.at[50.0, "verdict"] == cmp.DIFFERS
     assert "3.5" not in r.at[25.0, "note"]  # only the widths below the paper's w1 = 2.9

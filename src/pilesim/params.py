@@ -205,7 +205,6 @@ class Floor:
         on either side of x = 0 (0 without a hole; the floor's length if none remains).  Only sites
         are removed, so on the d/10 lattice it is w - 0.1 at a whole w, w at x.5, w + 0.05 at x.25
         and w - 0.05 at x.75 (docs/model.md, "Discharge")."""
-        import numpy as np
 
         if self.hole_width <= 0:
             return 0.0
