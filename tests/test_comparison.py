@@ -100,11 +100,37 @@ def test_grains_per_pile_verdicts(table):
         assert row(table, "N", length)["verdict"] == cmp.NOT_RUN
 
 
+def test_regime_boundaries_come_from_the_logistic_fit_with_the_threshold_rows():
+    # L = 75 discharges whose share of large avalanches is logistic (c = 3.45, a = 0.15): w1 and w2 at
+    # c -+ a ln 19 = 3.01 and 3.89, near the paper's 2.9 and 4.0 within their resolution
+    from pilesim.analysis.boundaries import logistic
+
+    rng = np.random.default_rng(2)
+    rows = []
+    for pile in range(400):
+        for w in np.arange(1.0, 7.01, 0.5):
+            large = rng.random() < logistic(w, 3.45, 0.15)
+            rows.append({"L": 75.0, "w": round(w, 4), "pile_id": pile, "avalanche_size": 100 if large else 2})
+    d = pd.DataFrame(rows)
+    b = pd.DataFrame([{"L": 75.0, "piles": 400, "split": 50.0, "grid_step": 0.5}])
+    r = pd.DataFrame(cmp.boundary_rows(PAPER, b, d, 0.95, 100, 0)).set_index("quantity")
+    w1 = r.loc[[q for q in r.index if q.startswith("w1")][0]]
+    w2 = r.loc[[q for q in r.index if q.startswith("w2")][0]]
+    # within three of their bootstrap errors (a steep curve on a 0.5 grid: three widths carry it)
+    assert abs(w1["pilesim"] - (3.45 - 0.15 * math.log(19))) <= 3 * w1["pilesim_se"]
+    assert abs(w2["pilesim"] - (3.45 + 0.15 * math.log(19))) <= 3 * w2["pilesim_se"]
+    assert w1["pilesim_se"] < 0.1 and w2["pilesim_se"] < 0.1
+    assert "local grid spacing 0.5" in w1["note"] and "piles:" in w1["note"]
+    p_large = r.loc[[q for q in r.index if q.startswith("P_large")][0]]
+    p_small = r.loc[[q for q in r.index if q.startswith("P_small")][0]]
+    assert p_large["pilesim"] == pytest.approx(logistic(2.9, 3.45, 0.15), abs=0.02)
+    assert p_small["pilesim"] == pytest.approx(1 - logistic(4.0, 3.45, 0.15), abs=0.02)
+    assert p_large["pilesim_lo"] <= p_large["pilesim"] <= p_large["pilesim_hi"]
+
+
 def test_regime_boundaries_and_the_extrapolation(table):
-    w1 = row(table, "w1")
-    assert w1["pilesim"] == 2.9 and w1["z"] == pytest.approx(0.0) and w1["verdict"] == cmp.AGREES
-    assert w1["pilesim_lo"] == pytest.approx(2.8) and w1["pilesim_hi"] == pytest.approx(3.0)  # +- the grid's half step
-    assert row(table, "w2")["verdict"] == cmp.NOT_RUN  # never reached on the widths run
+    # the synthetic study has no L = 75: the boundaries are not run there
+    assert row(table, "w1")["verdict"] == cmp.NOT_RUN and row(table, "w2")["verdict"] == cmp.NOT_RUN
     wc = row(table, "w_c(inf)")
     assert wc["z"] == pytest.approx(0.1 / math.hypot(0.2 / 1.959964, 0.1), rel=1e-4) and wc["verdict"] == cmp.AGREES
     assert "left out: L = 50 (a reason)" in wc["note"]

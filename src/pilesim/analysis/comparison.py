@@ -25,6 +25,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import norm
 
+from .boundaries import THRESHOLD, smooth_boundaries
 from .statements import statement_rows, tail_rows
 from .verdicts import (
     AGREES,
@@ -75,9 +76,14 @@ def grains_rows(paper: dict, banks: pd.DataFrame, confidence: float) -> list[dic
     return rows
 
 
-def boundary_rows(paper: dict, boundaries: pd.DataFrame, confidence: float) -> list[dict]:
-    zq = norm.ppf(0.5 + 0.5 * confidence)
-    rows = []
+def boundary_rows(
+    paper: dict, boundaries: pd.DataFrame, discharges: pd.DataFrame, confidence: float, replicates: int, seed: int
+) -> list[dict]:
+    """w1 and w2 from the logistic fit of the share of large avalanches (:mod:`pilesim.analysis.boundaries`),
+    with their pile-bootstrap intervals and, in the note, the same fit on a quarter and a half of the
+    piles and the local grid spacing; then P_large at the paper's w1 and P_small at its w2 against the
+    threshold that defines them."""
+    rows, probes = [], []
     for entry in paper["regime_boundaries"]:
         name, length = entry["name"], float(entry["L"])
         b = boundaries[boundaries["L"] == length]
@@ -86,34 +92,56 @@ def boundary_rows(paper: dict, boundaries: pd.DataFrame, confidence: float) -> l
             rows.append(paper_row(quantity, length, entry, np.nan, np.nan, np.nan, np.nan, 0, "this L is not run"))
             continue
         b = b.iloc[0]
-        value, lo, hi, step = float(b[name]), float(b[f"{name}_lo"]), float(b[f"{name}_hi"]), float(b["grid_step"])
+        fit = smooth_boundaries(
+            discharges, length, float(b["split"]), [float(entry["value"])], replicates, confidence, seed
+        )
+        value, piles = fit[name], int(b["piles"])
         if not np.isfinite(value):
-            where = "below the smallest width run" if value == -np.inf else "not reached on the widths run"
+            note = "no transition of the share of large avalanches on the widths run"
             rows.append(
-                paper_row(
-                    quantity, length, entry, np.nan, np.nan, np.nan, np.nan, int(b["piles"]), where, verdict=NOT_RUN
-                )
+                paper_row(quantity, length, entry, np.nan, np.nan, np.nan, np.nan, piles, note, verdict=NOT_RUN)
             )
             continue
-        boot = (hi - lo) / (2 * zq) if np.isfinite(lo) else 0.0
-        se = math.hypot(boot, step / math.sqrt(12.0))  # the bootstrap and the run's own grid resolution
-        note = f"midpoint of the grid widths around the change (step {step:g}); split size s* = {b['split']:g}"
-        rows.append(
+        note = (
+            f"P_large = {THRESHOLD:g} ({name} = w1) or P_small = {THRESHOLD:g} (w2) on the logistic fit; "
+            f"{fit['quarter_piles']} piles: {fit[name + '_quarter']:.2f}, {fit['half_piles']}: "
+            f"{fit[name + '_half']:.2f}, all: {value:.2f}; local grid spacing {fit[name + '_spacing']:g}; "
+            f"s* = {b['split']:g}"
+        )
+        row = paper_row(
+            quantity,
+            length,
+            entry,
+            value,
+            fit[f"{name}_lo"],
+            fit[f"{name}_hi"],
+            fit[f"{name}_se"],
+            piles,
+            note,
+            confidence=confidence,
+            min_samples=MIN_PILES,
+        )
+        rows.append(row)
+        p, lo, hi = fit[f"p_large_at_{float(entry['value']):g}"]
+        share, what = (p, "P_large") if name == "w1" else (1.0 - p, "P_small")
+        lo, hi = (lo, hi) if name == "w1" else (1.0 - hi, 1.0 - lo)
+        probe = {"value": THRESHOLD, "error": 0.0, "error_kind": "standard_error"}
+        probes.append(
             paper_row(
-                quantity,
+                f"{what} at the paper's {name} = {float(entry['value']):g}: {THRESHOLD:.0%} defines {name}",
                 length,
-                entry,
-                value,
-                (lo if np.isfinite(lo) else value) - 0.5 * step,
-                (hi if np.isfinite(hi) else value) + 0.5 * step,
-                se,
-                int(b["piles"]),
-                note,
+                probe,
+                share,
+                lo,
+                hi,
+                (hi - lo) / (2 * norm.ppf(0.5 + 0.5 * confidence)),
+                piles,
+                "on the logistic fit",
                 confidence=confidence,
                 min_samples=MIN_PILES,
             )
         )
-    return rows
+    return rows + probes
 
 
 def critical_row(paper: dict, critical: dict, peaks: pd.DataFrame, confidence: float) -> dict:
@@ -149,7 +177,7 @@ def paper_comparison(
     seed: int = 0,
 ) -> pd.DataFrame:
     rows = grains_rows(paper, banks, confidence)
-    rows += boundary_rows(paper, boundaries, confidence)
+    rows += boundary_rows(paper, boundaries, discharges, confidence, replicates, seed)
     rows.append(critical_row(paper, critical, peaks, confidence))
     rows += statement_rows(paper, discharges, heights, sigma_reps, critical, replicates, confidence, seed)
     rows += tail_rows(paper, discharges)
