@@ -379,3 +379,13 @@ def test_a_complete_triangular_stack_on_a_base_of_l_grains_holds_l_l_plus_1_over
     physics, _ = CHOICES["stack_units"][1](50.0)
     assert physics == {"kn": 1000.0 * 1275, "kt": 750.0 * 1275}
     assert set(READINGS) <= set(CHOICES)
+
+
+def test_a_combination_of_two_readings_joins_their_overrides_and_refuses_a_clash():
+    from pilesim.verification.pile_count import overrides_of
+
+    physics, protocol = overrides_of("clip_tensile+dispersion_sd", 25.0)
+    assert physics["clip_tensile"] is True and physics["diameter_max"] == pytest.approx(1 + 0.05 * 3**0.5)
+    assert protocol == {}
+    with pytest.raises(ValueError, match="sets a value"):
+        overrides_of("damping_lightest+damping_heaviest", 25.0)

@@ -89,6 +89,18 @@ def stack_grains(length: float) -> int:
     return base * (base + 1) // 2
 
 
+def overrides_of(choice: str, length: float) -> tuple[dict, dict]:
+    """(params overrides, deposition overrides) of a named choice at L, or of two joined by "+"
+    (a combination of the calibration rule); two that set the same value are refused."""
+    physics, protocol = {}, {}
+    for name in choice.split("+"):
+        p, d = CHOICES[name][1](length)
+        if set(p) & set(physics) or set(d) & set(protocol):
+            raise ValueError(f"{choice!r}: {name} sets a value another part of the combination sets")
+        physics, protocol = {**physics, **p}, {**protocol, **d}
+    return physics, protocol
+
+
 def deposit_counts(length: float, piles: int, choice: str, seed: int) -> list[int]:
     """N of piles 0..piles-1 at L deposited under one named choice."""
     return [r["N"] for r in deposit_records(length, piles, choice, seed)]
@@ -97,8 +109,7 @@ def deposit_counts(length: float, piles: int, choice: str, seed: int) -> list[in
 def deposit_records(length: float, piles: int, choice: str, seed: int) -> list[dict]:
     """Piles 0..piles-1 at L deposited under one named choice: N, whether each reached the bank's
     static equilibrium, and its wall time on one core."""
-    _, overrides = CHOICES[choice]
-    physics, protocol = overrides(float(length))
+    physics, protocol = overrides_of(choice, float(length))
     params = Params.from_dict(physics)
     prot = DepositionProtocol.from_dict(protocol)
     out = []
@@ -127,7 +138,7 @@ def pile_count_study(lengths, piles, choices=None, seed: int = 2010) -> pd.DataF
             rows.append(
                 {
                     "choice": choice,
-                    "what": CHOICES[choice][0],
+                    "what": " and ".join(CHOICES[name][0] for name in choice.split("+")),
                     "L": float(length),
                     "piles": int(n.size),
                     "N_mean": float(n.mean()),
