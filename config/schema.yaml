@@ -213,6 +213,11 @@ properties:
         description: "its piles per L (the same piles under every choice)"
         type: array
         items: {type: integer, minimum: 2}
+      pile_count_choices:
+        description: "the named choices it deposits (pilesim.verification.pile_count.CHOICES, or two joined by +); stack_units is left out by default, its piles cost sqrt(N_stack(L)) times the steps (89 at L = 125)"
+        type: array
+        minItems: 1
+        items: {type: string}
       scatter_lengths:
         description: "L of the study of w_c's bootstrap error: independent banks' scatter against their own errors (`results/verification/critical_width_scatter*.csv`), which measures `statistics.w_c_error_scale`"
         type: array

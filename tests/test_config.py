@@ -396,3 +396,9 @@ def test_a_rule_hands_a_study_its_own_settings_by_their_prefix():
     assert set(of_study(verification, "stop_rule")) == {"lengths", "piles", "margins", "creep"}
     with pytest.raises(ValueError, match="'nothing_'"):
         of_study(verification, "nothing")
+
+
+def test_an_unknown_pile_count_choice_is_named_before_any_job():
+    with pytest.raises(ValueError, match="'verification.pile_count_choices'.*'clip'"):
+        check_config(_config(verification={"pile_count_choices": ["default", "clip"]}))
+    check_config(_config(verification={"pile_count_choices": ["default", "clip_tensile+dispersion_sd"]}))

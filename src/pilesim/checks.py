@@ -136,6 +136,14 @@ def check_verification(resolved: dict[str, Any]) -> None:
                 f"config key 'verification.{study}_piles': {len(study_piles)} entries for "
                 f"{len(study_lengths)} {study}_lengths; give one pile count per length"
             )
+    from .verification.pile_count import CHOICES
+
+    for choice in verify["pile_count_choices"]:
+        unknown = [name for name in choice.split("+") if name not in CHOICES]
+        if unknown:
+            raise ValueError(
+                f"config key 'verification.pile_count_choices': {unknown} not among the choices {sorted(CHOICES)}"
+            )
     for name, grid in verify["refine_grids"].items():
         if grid.get("refine"):
             refinement(f"verification.refine_grids.{name}", float(grid["step"]), grid["refine"])

@@ -21,7 +21,7 @@ class VerificationSettings:
     step (the discharges of one bank; the relaxation after one rain), at the same
     lengths and piles; ``rain_stop_windows``: the stationary windows (layers) of the rain's stop
     rule compared at the same lengths and piles (the longest is the reference);
-    ``pile_count_*``: the lengths and piles per length of the pile-count study
+    ``pile_count_*``: the lengths, piles per length and choices of the pile-count study
     (N under each open choice of the deposition protocol); ``refine_*``: the lengths, piles per
     length and width grids of the study of what a refined grid buys (each grid as the
     configuration's ``widths``); ``scatter_*``: the lengths, piles per bank at each and seeds (one bank per
@@ -47,6 +47,27 @@ class VerificationSettings:
     rain_stop_windows: tuple[int, ...] = (10, 7, 5)
     pile_count_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
     pile_count_piles: tuple[int, ...] = (32, 16, 8)
+    pile_count_choices: tuple[str, ...] = (
+        "default",
+        "release_half_L",
+        "release_2L",
+        "layer_quarter_floor",
+        "layer_whole_floor",
+        "rain_half_rate",
+        "rain_double_rate",
+        "rain_stop_strict",
+        "rain_stop_loose",
+        "short_wait",
+        "removal_shallow",
+        "removal_deep",
+        "clip_tensile",
+        "sizes_narrow",
+        "sizes_wide",
+        "tangential_printed",
+        "damping_lightest",
+        "damping_heaviest",
+        "dispersion_sd",
+    )
     refine_lengths: tuple[float, ...] = (50.0, 75.0)
     refine_piles: tuple[int, ...] = (32, 16)
     scatter_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
