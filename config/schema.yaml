@@ -89,6 +89,7 @@ properties:
       removal_depth: {type: number, exclusiveMinimum: 0}
       damping_mass: {enum: [pair, lightest, heaviest]}
       tangential_law: {enum: [truncated, printed]}
+      force_unit: {enum: [grain, stack]}
   deposition:
     description: pilesim.deposition.DepositionProtocol
     type: object

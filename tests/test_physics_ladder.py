@@ -281,3 +281,17 @@ def test_unknown_readings_are_refused_by_name():
         Params(damping_mass="reduced")
     with pytest.raises(ValueError, match="Params.tangential_law"):
         Params(tangential_law="capped")
+
+
+def test_stack_force_units_are_the_grain_units_times_the_stack_and_apply_once():
+    from pilesim.params import stack_grains
+
+    stack = Params(force_unit="stack")
+    at50 = stack.for_length(50.0)
+    assert (at50.kn, at50.kt, at50.force_unit) == (1000.0 * 1275, 750.0 * 1275, "grain")
+    assert at50.for_length(50.0) == at50 and Params().for_length(50.0) == Params()
+    assert stack_grains(50) == 1275
+    # a pile rained in stack units is the pile rained with those k_n, k_t written out
+    a = deposit(6.0, seed=3, params=stack)
+    b = deposit(6.0, seed=3, params=Params(kn=1000.0 * 21, kt=750.0 * 21))
+    assert a.n == b.n and a.grains.equals(b.grains) and a.meta["params"]["force_unit"] == "stack"

@@ -368,7 +368,8 @@ def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors(
 
 def test_a_complete_triangular_stack_on_a_base_of_l_grains_holds_l_l_plus_1_over_2():
     # counted row by row here, not by the formula: L touching disks, L - 1 in their grooves, ... 1
-    from pilesim.verification.pile_count import CHOICES, READINGS, stack_grains
+    from pilesim.params import stack_grains
+    from pilesim.verification.pile_count import CHOICES, READINGS
 
     for base in (1, 2, 25, 125):
         rows, width = 0, base
@@ -377,7 +378,7 @@ def test_a_complete_triangular_stack_on_a_base_of_l_grains_holds_l_l_plus_1_over
         assert stack_grains(base) == rows
     assert stack_grains(25) == 325 and stack_grains(125) == 7875
     physics, _ = CHOICES["stack_units"][1](50.0)
-    assert physics == {"kn": 1000.0 * 1275, "kt": 750.0 * 1275}
+    assert physics == {"force_unit": "stack"}
     assert set(READINGS) <= set(CHOICES)
 
 

@@ -160,7 +160,7 @@ def deposit(
     sim = Simulation(
         np.zeros((0, 2)),
         np.zeros(0),
-        params=params,
+        params=params.for_length(length),  # stack force units made absolute for this L
         floor=Floor(length),
         name=f"deposit L={length:g} seed={seed} pile={pile_id}",
         capacity=4 * per_layer,

@@ -12,6 +12,15 @@ FLOOR_GRAIN_DIAMETER = 0.1  # d/10, the substrate of docs/model.md
 DAMPING_MASSES = ("pair", "lightest", "heaviest")
 #: the Coulomb limit on the stored spring ("truncated") or on the applied force only ("printed")
 TANGENTIAL_LAWS = ("truncated", "printed")
+#: the unit k_n and k_t are given in: a grain's weight per d, or the weight of a complete stack on L
+FORCE_UNITS = ("grain", "stack")
+
+
+def stack_grains(length: float) -> int:
+    """Grains of a complete stack in a triangular lattice on a base of L grains of diameter d:
+    rows of L, L - 1, ..., 1 (docs/model.md, "Readings of the paper")."""
+    base = int(round(length))
+    return base * (base + 1) // 2
 
 
 def check_stage_dt_safety(name: str, value) -> None:
@@ -47,7 +56,9 @@ class Params:
     each contact critically damped for its own m_eff; "lightest" or "heaviest": one gamma_c =
     2 damping_ratio sqrt(m k_n) for every contact, m the lightest or the largest grain's mass;
     ``tangential_law`` -- "truncated": the stored spring truncated at mu|F_n|; "printed": Eqs. (2)
-    and (4) as printed, only the applied force capped.
+    and (4) as printed, only the applied force capped; ``force_unit`` -- "grain": k_n and k_t in units
+    of m_max g / d; "stack": in units of the weight of a complete stack on the floor's L,
+    N_stack(L) m_max g / d (:meth:`for_length` makes them absolute for one L).
     """
 
     kn: float = 1000.0
@@ -65,6 +76,7 @@ class Params:
     removal_depth: float = 1.05
     damping_mass: str = "pair"
     tangential_law: str = "truncated"
+    force_unit: str = "grain"
 
     def __post_init__(self) -> None:
         nonneg = ("kt", "mu", "damping_ratio", "gravity")
@@ -79,6 +91,8 @@ class Params:
                 raise ValueError(f"Params.{name} must be >= 0, got {value!r}")
         if self.damping_mass not in DAMPING_MASSES:
             raise ValueError(f"Params.damping_mass must be one of {DAMPING_MASSES}, got {self.damping_mass!r}")
+        if self.force_unit not in FORCE_UNITS:
+            raise ValueError(f"Params.force_unit must be one of {FORCE_UNITS}, got {self.force_unit!r}")
         if self.tangential_law not in TANGENTIAL_LAWS:
             raise ValueError(f"Params.tangential_law must be one of {TANGENTIAL_LAWS}, got {self.tangential_law!r}")
         if not isinstance(self.clip_tensile, bool):
@@ -140,6 +154,14 @@ class Params:
         if self.kt > 0.0:
             modes.append((math.sqrt(6.0 * self.kt / m), 0.0))
         return min(2.0 / omega * (math.sqrt(1.0 + zeta * zeta) - zeta) for omega, zeta in modes)
+
+    def for_length(self, length: float) -> Params:
+        """These Params for a floor of length L, with k_n and k_t absolute: unchanged in grain units;
+        in stack units multiplied by N_stack(L), and marked grain units so that it applies once."""
+        if self.force_unit == "grain":
+            return self
+        n = stack_grains(length)
+        return self.replace(kn=self.kn * n, kt=self.kt * n, force_unit="grain")
 
     def time_step(self, lightest_mass: float | None = None) -> float:
         return self.dt_safety * self.stability_bound(lightest_mass) if self.dt is None else float(self.dt)

@@ -94,6 +94,7 @@ def restore(pile: Pile, params=None, floor=None, *, name: str | None = None):
     """
     if params is None:
         params = pile.params
+    params = params.for_length(pile.length)  # stack force units made absolute for this L
     if floor is None:
         floor = Floor(pile.length)
     a = pile.arrays()

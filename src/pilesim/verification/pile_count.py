@@ -54,7 +54,7 @@ CHOICES: dict[str, tuple[str, object]] = {
     # the readings of the paper's text (docs/model.md, "Readings of the paper"), each alone
     "stack_units": (
         "k_n, k_t in units of the weight of a complete stack, N_stack(L) = L(L+1)/2 grains",
-        lambda L: ({"kn": 1000.0 * stack_grains(L), "kt": 750.0 * stack_grains(L)}, {}),
+        lambda L: ({"force_unit": "stack"}, {}),
     ),
     "tangential_printed": (
         "Eqs. (2) and (4) as printed: the applied force capped, the stored spring kept",
@@ -80,13 +80,6 @@ READINGS = (
     "dispersion_sd",
     "clip_tensile",
 )
-
-
-def stack_grains(length: float) -> int:
-    """Grains of a complete stack in a triangular lattice on a base of L grains of diameter d:
-    rows of L, L - 1, ..., 1 (docs/model.md, "Readings of the paper")."""
-    base = int(round(length))
-    return base * (base + 1) // 2
 
 
 def overrides_of(choice: str, length: float) -> tuple[dict, dict]:
