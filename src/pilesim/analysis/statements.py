@@ -150,9 +150,9 @@ def tail_rows(paper: dict, discharges: pd.DataFrame) -> list[dict]:
         quantity = f"F(s) below w = {below:g}, exponential against power law: {entry['what']}"
         samples = int(discharges[(discharges["L"] == length) & (discharges["w"] < below - 1e-9)].shape[0])
         if not len(f):
-            rows.append(
-                paper_row(quantity, float(length), {}, np.nan, np.nan, np.nan, np.nan, samples, verdict=NOT_RUN)
-            )
+            row = paper_row(quantity, float(length), {}, np.nan, np.nan, np.nan, np.nan, samples, verdict=NOT_RUN)
+            row["paper"], row["paper_reads"] = 1.0, "exponential"
+            rows.append(row)
             continue
         prefers = f["preferred"].to_numpy()
         verdict = (
