@@ -64,3 +64,14 @@ def test_a_candidate_too_costly_for_the_study_is_taken_only_if_nothing_cheaper_p
     assert d.at["stack_units", "study_s"] > MAX_STUDY_S and d.at["clip_tensile", "chosen"]
     d = decide({"default": (49, 235), "stack_units": (30, 190), "clip_tensile": (45, 212)}, wall=slow)
     assert d.at["stack_units", "chosen"]
+
+
+def test_the_pages_calibration_tables_are_the_ones_its_piles_give():
+    # docs/reproduction.md's tables are written from docs/calibration_piles.csv, never by hand
+    from pathlib import Path
+
+    from pilesim.generated import CALIBRATION, block_of, calibration_tables
+
+    docs = Path(__file__).resolve().parents[1] / "docs"
+    tracked = block_of((docs / "reproduction.md").read_text(), CALIBRATION)
+    assert tracked == calibration_tables(docs / "calibration_piles.csv").strip(), "run: pilesim readme --settings-only"

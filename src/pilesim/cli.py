@@ -37,7 +37,8 @@ def readme(argv: list[str]) -> int:
     ap.add_argument(
         "--settings-only",
         action="store_true",
-        help="rewrite only config/README.md's settings tables, from config/schema.yaml (needs no run)",
+        help="rewrite only the blocks that need no run: config/README.md's settings table and "
+        "docs/reproduction.md's calibration tables",
     )
     args = ap.parse_args(argv)
 

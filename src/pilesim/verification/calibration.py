@@ -65,7 +65,7 @@ def verdict(table: pd.DataFrame, paper: dict[float, tuple[float, float]], defaul
     out = []
     for choice, g in table.groupby("choice", sort=False):
         g = g.set_index("L")
-        sizes = [length for length in g.index if length in paper]
+        sizes = sorted(length for length in g.index if length in paper)
         z = [(g.at[length, "N_mean"] - paper[length][0]) / paper[length][1] for length in sizes]
         outside = [f"{length:g}" for length, zl in zip(sizes, z) if abs(zl) > 1.0]
         unrelaxed = int(g["unrelaxed"].sum())
@@ -101,8 +101,12 @@ def verdict(table: pd.DataFrame, paper: dict[float, tuple[float, float]], defaul
     return result
 
 
-def markdown(table: pd.DataFrame, decided: pd.DataFrame, paper: dict[float, tuple[float, float]]) -> str:
-    """The candidates' N_L against the paper's, and the rule's verdict on each."""
+def markdown(
+    table: pd.DataFrame, decided: pd.DataFrame, paper: dict[float, tuple[float, float]], choose: bool = True
+) -> str:
+    """The candidates' N_L against the paper's, and the rule's verdict on each (``choose`` False: only
+    whether each passes, as for candidates the rule did not need); a verdict on fewer sizes than the
+    table's says on which."""
     lengths = sorted(table["L"].unique())
     lines = [
         "| candidate | " + " | ".join(f"N{length:g}" for length in lengths) + " | Z | passes | default study |",
@@ -115,7 +119,9 @@ def markdown(table: pd.DataFrame, decided: pd.DataFrame, paper: dict[float, tupl
             f"{g.at[length, 'N_mean']:.1f} ± {g.at[length, 'N_se']:.1f}" if length in g.index else "not run"
             for length in lengths
         ]
-        verdict_cell = "**chosen**" if d["chosen"] else ("yes" if d["passes"] else f"no: {d['why_not']}")
+        verdict_cell = "**chosen**" if d["chosen"] and choose else ("yes" if d["passes"] else f"no: {d['why_not']}")
+        if d["passes"] and d["sizes"] != " ".join(f"{length:g}" for length in lengths):
+            verdict_cell += f" (on L = {d['sizes'].replace(' ', ', ')} only)"
         lines.append(
             f"| {d['choice']} | "
             + " | ".join(cells)
