@@ -402,3 +402,21 @@ def test_an_unknown_pile_count_choice_is_named_before_any_job():
     with pytest.raises(ValueError, match="'verification.pile_count_choices'.*'clip'"):
         check_config(_config(verification={"pile_count_choices": ["default", "clip"]}))
     check_config(_config(verification={"pile_count_choices": ["default", "clip_tensile+dispersion_sd"]}))
+
+
+def test_every_study_setting_named_in_the_table_is_a_verification_key():
+    import inspect
+
+    from pilesim import verification
+    from pilesim.config import resolve
+    from pilesim.verification.settings import DEFAULTS, STUDY_SETTINGS, of_study
+
+    keys = set(DEFAULTS.__dataclass_fields__)
+    for study, table in STUDY_SETTINGS.items():
+        assert set(table.values()) <= keys, study
+        # the arguments are the study function's own
+        assert set(table) <= set(inspect.signature(getattr(verification, study)).parameters), study
+    assert of_study(resolve(_config())["verification"], "stability") == {
+        "kns": list(DEFAULTS.stiff_kn),
+        "ratios": list(DEFAULTS.kt_over_kn),
+    }

@@ -3,4 +3,4 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
-    pipeline.verification_stability(kns=p.kns, ratios=p.ratios, out=snakemake.output[0])
+    pipeline.verification_stability(settings=p.settings, out=snakemake.output[0])

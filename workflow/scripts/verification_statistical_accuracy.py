@@ -3,6 +3,4 @@ from pilesim import pipeline
 
 with pipeline.logged(snakemake.log[0]):
     p = snakemake.params
-    pipeline.verification_statistical_accuracy(
-        length=p.length, piles=p.piles, widths=p.widths, seed=p.seed, out=snakemake.output[0]
-    )
+    pipeline.verification_statistical_accuracy(settings=p.settings, seed=p.seed, out=snakemake.output[0])

@@ -91,10 +91,11 @@ def verification_critical_width_scatter(
     _verification_table("critical_width_scatter_summary", summary, summary_out)
 
 
-def verification_statistical_accuracy(length: float, piles: int, widths: Sequence[float], seed: int, out: str) -> None:
+def verification_statistical_accuracy(settings: dict, seed: int, out: str) -> None:
+    """The observables against the numerical knobs and the piles; ``settings``: its own (of_study)."""
     from ..verification import statistical_accuracy
 
-    _verification_table("statistical_accuracy", statistical_accuracy(float(length), int(piles), widths, int(seed)), out)
+    _verification_table("statistical_accuracy", statistical_accuracy(seed=int(seed), **settings), out)
 
 
 def verification_critical_width_vs_piles(
@@ -119,10 +120,11 @@ def verification_critical_width_vs_piles(
     _verification_table("critical_width_vs_piles", table, out)
 
 
-def verification_stability(kns: Sequence[float], ratios: Sequence[float], out: str) -> None:
+def verification_stability(settings: dict, out: str) -> None:
+    """Stiff contacts and the measured stability bound; ``settings``: its own (of_study)."""
     from ..verification import stability
 
-    _verification_table("stability", stability(kns, ratios), out)
+    _verification_table("stability", stability(**settings), out)
 
 
 def verification_extreme_cases(out: str) -> None:
@@ -131,12 +133,11 @@ def verification_extreme_cases(out: str) -> None:
     _verification_table("extreme_cases", extreme_cases(), out)
 
 
-def verification_leaves_out(steps: int, free_fall_length: float, seeds: int, out: str) -> None:
+def verification_leaves_out(settings: dict, out: str) -> None:
+    """What each scene leaves out, on the fixture pile; ``settings``: its own (of_study)."""
     from ..verification import leaves_out
 
-    table = leaves_out(
-        read_pile(fixture_path()), steps=int(steps), length_free_fall=float(free_fall_length), seeds=int(seeds)
-    )
+    table = leaves_out(read_pile(fixture_path()), **settings)
     _verification_table("leaves_out", table, out)
 
 

@@ -88,11 +88,22 @@ class VerificationSettings:
 DEFAULTS = VerificationSettings()
 
 
+#: the studies whose keys predate the prefix rule: the study's argument -> its verification key
+STUDY_SETTINGS: dict[str, dict[str, str]] = {
+    "stability": {"kns": "stiff_kn", "ratios": "kt_over_kn"},
+    "leaves_out": {"steps": "leaves_out_steps", "length_free_fall": "free_fall_length", "seeds": "seeds"},
+    "statistical_accuracy": {"length": "length", "piles": "piles", "widths": "widths"},
+}
+
+
 def of_study(verification: Mapping[str, Any], study: str) -> dict[str, Any]:
-    """The settings of one study, named by its prefix: ``of_study(v, "rain_stop")`` is
-    ``{"windows": v["rain_stop_windows"]}``.  A rule passes this as ``params.settings`` and its adapter
-    hands it on to the study by keyword, so a new ``<study>_<name>`` setting reaches the study's
-    ``<name>`` argument with no edit in between, and a change to it reruns that study alone."""
+    """The settings of one study, by its own argument names: those :data:`STUDY_SETTINGS` lists, else
+    the keys named by its prefix (``of_study(v, "rain_stop")`` is ``{"windows": v["rain_stop_windows"]}``).
+    A rule passes this as ``params.settings`` and its adapter hands it on to the study by keyword, so a
+    new setting reaches the study with no rule, script or adapter edit, and a change to it reruns that
+    study alone."""
+    if study in STUDY_SETTINGS:
+        return {argument: verification[key] for argument, key in STUDY_SETTINGS[study].items()}
     prefix = f"{study}_"
     found = {key.removeprefix(prefix): value for key, value in verification.items() if key.startswith(prefix)}
     if not found:

@@ -12,8 +12,6 @@ rule verification_leaves_out:
     benchmark:
         "benchmarks/verification/leaves_out.tsv"
     params:
-        steps=VERIFY["leaves_out_steps"],
-        free_fall_length=VERIFY["free_fall_length"],
-        seeds=VERIFY["seeds"],
+        settings=of_study(VERIFY, "leaves_out"),
     script:
         "../../scripts/verification_leaves_out.py"

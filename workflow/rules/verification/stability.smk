@@ -12,7 +12,6 @@ rule verification_stability:
     benchmark:
         "benchmarks/verification/stability.tsv"
     params:
-        kns=VERIFY["stiff_kn"],
-        ratios=VERIFY["kt_over_kn"],
+        settings=of_study(VERIFY, "stability"),
     script:
         "../../scripts/verification_stability.py"

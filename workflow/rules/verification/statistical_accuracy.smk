@@ -12,9 +12,7 @@ rule verification_statistical_accuracy:
     benchmark:
         "benchmarks/verification/statistical_accuracy.tsv"
     params:
-        length=VERIFY["length"],
-        piles=VERIFY["piles"],
-        widths=VERIFY["widths"],
+        settings=of_study(VERIFY, "statistical_accuracy"),
         seed=config["seed"],
     script:
         "../../scripts/verification_statistical_accuracy.py"
