@@ -102,11 +102,11 @@ def boundary_rows(
                 paper_row(quantity, length, entry, np.nan, np.nan, np.nan, np.nan, piles, note, verdict=NOT_RUN)
             )
             continue
+        where = f"P_large = {THRESHOLD:g}" if name == "w1" else f"P_small = {THRESHOLD:g}"
         note = (
-            f"P_large = {THRESHOLD:g} ({name} = w1) or P_small = {THRESHOLD:g} (w2) on the logistic fit; "
-            f"{fit['quarter_piles']} piles: {fit[name + '_quarter']:.2f}, {fit['half_piles']}: "
-            f"{fit[name + '_half']:.2f}, all: {value:.2f}; local grid spacing {fit[name + '_spacing']:g}; "
-            f"s* = {b['split']:g}"
+            f"where {where} on the logistic fit; {fit['quarter_piles']} piles: {fit[name + '_quarter']:.2f}, "
+            f"{fit['half_piles']}: {fit[name + '_half']:.2f}, all: {value:.2f}; local grid spacing "
+            f"{fit[name + '_spacing']:g}; s* = {b['split']:g}"
         )
         row = paper_row(
             quantity,
@@ -206,11 +206,12 @@ def comparison_markdown(table: pd.DataFrame, paper: dict, confidence: float) -> 
             if r["paper_error_kind"] == ""
             else f"{_num(r['paper'])} ± {_num(r['paper_error'])} ({r['paper_error_kind']})"
         )
-        value = (
-            "—"
-            if not np.isfinite(r["pilesim"])
-            else f"{_num(r['pilesim'], '{:.4g}')} [{_num(r['pilesim_lo'])}, {_num(r['pilesim_hi'])}]"
+        interval = (
+            f" [{_num(r['pilesim_lo'])}, {_num(r['pilesim_hi'])}]"
+            if np.isfinite(r["pilesim_lo"]) and np.isfinite(r["pilesim_hi"])
+            else ""
         )
+        value = "—" if not np.isfinite(r["pilesim"]) else f"{_num(r['pilesim'], '{:.4g}')}{interval}"
         lines.append(
             f"| {r['quantity']} | {_num(r['L'], '{:g}')} | {paper_cell} | {value} | {int(r['samples'])} | "
             f"{_num(r['z'], '{:+.2f}')} | {r['verdict']} | {r['note']} |"
