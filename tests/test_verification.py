@@ -363,7 +363,15 @@ def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors(
     assert added == [w for w in (top - 0.25, top + 0.25) if 1.0 <= w <= 4.0] and len(d) == 8 * (7 + len(added))
     row = critical_width_of_bank(d, replicates=50)
     assert row["L"] == 25.0 and row["seed"] == 3 and row["piles"] == 8
-    assert row["flag"] == "" and row["lo"] <= row["w_c"] <= row["hi"] and row["se"] > 0
+    # this bank's fit (8 piles) is a peak narrower than the 0.25 grid: since 0.3.0 it is flagged "peak
+    # not resolved", and a flagged bank gives the scatter study no w_c (nor an interval)
+    from pilesim.analysis.fits import NOT_RESOLVED
+
+    assert row["flag"].startswith(NOT_RESOLVED) and "full width at half maximum" in row["flag"]
+    assert all(np.isnan(row[k]) for k in ("w_c", "lo", "hi", "se"))
+    # another bank (seed 5), whose fit is resolved: its w_c inside its own interval
+    resolved = critical_width_of_bank(bank_discharges(25.0, 8, 5, coarse, refinement=grid), replicates=50)
+    assert resolved["flag"] == "" and resolved["lo"] <= resolved["w_c"] <= resolved["hi"] and resolved["se"] > 0
 
 
 def test_a_complete_triangular_stack_on_a_base_of_l_grains_holds_l_l_plus_1_over_2():

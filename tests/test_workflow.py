@@ -76,7 +76,8 @@ def test_the_run_compares_itself_with_the_paper(project):
     n_rows = table[table["quantity"] == "N"]
     assert list(n_rows["L"]) == [25, 50, 75, 100, 125]
     assert set(n_rows["verdict"]) == {"not run at this configuration"}
-    assert len(table) == 11 and table["verdict"].notna().all()
+    # 11 rows of the paper's numbers and statements, and one row of F(s)'s tail per size run
+    assert len(table) == 11 + 2 and table["verdict"].notna().all()
     md = (project / "results" / "paper_comparison.md").read_text()
     assert md.count("not run at this configuration") >= 7
     regimes = pd.read_parquet(project / "results" / "statistics" / "regimes.parquet")
