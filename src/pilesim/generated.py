@@ -269,10 +269,13 @@ def calibration_tables(piles_csv: Path) -> str:
     paper = {float(e["L"]): (float(e["value"]), float(e["error"])) for e in paper_values()["grains_per_pile"]}
     default_study_s = latest_measure(piles_csv.parent / "history.csv", "default_study_wall_s")
     combined = records["choice"].str.contains("+", regex=False)
-    parts = []
-    for rows, choose in ((records[~combined], True), (records[combined | (records["choice"] == "default")], False)):
+    parts, chosen = [], False
+    # the combinations are the rule's candidates only when no single reading passes
+    for rows in (records[~combined], records[combined | (records["choice"] == "default")]):
         table = summary(rows)
-        parts.append(markdown(table, verdict(table, paper, default_study_s), paper, choose))
+        decided = verdict(table, paper, default_study_s)
+        parts.append(markdown(table, decided, paper, choose=not chosen))
+        chosen = chosen or bool(decided["chosen"].any())
     return "The single readings:\n\n" + parts[0] + "\nThe combinations of two that were run:\n\n" + parts[1]
 
 
