@@ -83,7 +83,7 @@ def boundary_rows(
     with their pile-bootstrap intervals and, in the note, the same fit on a quarter and a half of the
     piles and the local grid spacing; then P_large at the paper's w1 and P_small at its w2 against the
     threshold that defines them."""
-    rows, probes = [], []
+    rows, probes, fits = [], [], {}
     for entry in paper["regime_boundaries"]:
         name, length = entry["name"], float(entry["L"])
         b = boundaries[boundaries["L"] == length]
@@ -92,9 +92,12 @@ def boundary_rows(
             rows.append(paper_row(quantity, length, entry, np.nan, np.nan, np.nan, np.nan, 0, "this L is not run"))
             continue
         b = b.iloc[0]
-        fit = smooth_boundaries(
-            discharges, length, float(b["split"]), [float(entry["value"])], replicates, confidence, seed
-        )
+        if length not in fits:  # one fit (and its bootstrap) per L serves w1, w2 and both probes there
+            probe_widths = [float(e["value"]) for e in paper["regime_boundaries"] if float(e["L"]) == length]
+            fits[length] = smooth_boundaries(
+                discharges, length, float(b["split"]), probe_widths, replicates, confidence, seed
+            )
+        fit = fits[length]
         value, piles = fit[name], int(b["piles"])
         if not np.isfinite(value):
             note = "no transition of the share of large avalanches on the widths run"
