@@ -142,15 +142,13 @@ def test_a_disk_sent_sliding_rolls_after_v0_over_3_mu_g(mu, d):
     assert sim.velocities[0, 0] / v0 == pytest.approx(2.0 / 3.0, rel=2e-3)
 
 
-@pytest.mark.parametrize("zeta", [0.1, 0.3, 0.6])
-def test_restitution_of_unequal_masses_is_e_of_zeta_with_the_pairs_reduced_mass(zeta):
-    p = Params(damping_ratio=zeta, mu=0.0, kt=0.0, gravity=0.0, dt=T_C / 400)
-    v0 = 1.0
+def unequal_head_on(params):
+    """(restitution, scene) of the unequal pair meeting head-on at unit approach speed, no gravity."""
     sim = Simulation(
         [[-0.5 * D_SMALL - 1e-9, 0.0], [0.5 * D_LARGE + 1e-9, 0.0]],
         [D_SMALL, D_LARGE],
-        velocities=[[0.5 * v0, 0.0], [-0.5 * v0, 0.0]],
-        params=p,
+        velocities=[[0.5, 0.0], [-0.5, 0.0]],
+        params=params,
     )
     started = False
     while sim.time < 5.0:
@@ -159,7 +157,12 @@ def test_restitution_of_unequal_masses_is_e_of_zeta_with_the_pairs_reduced_mass(
         if started and not sim.contact_count:
             break
     v = sim.velocities
-    e = (v[1, 0] - v[0, 0]) / v0
+    return v[1, 0] - v[0, 0], sim
+
+
+@pytest.mark.parametrize("zeta", [0.1, 0.3, 0.6])
+def test_restitution_of_unequal_masses_is_e_of_zeta_with_the_pairs_reduced_mass(zeta):
+    e, sim = unequal_head_on(Params(damping_ratio=zeta, mu=0.0, kt=0.0, gravity=0.0, dt=T_C / 400))
     # the same first-order bound as the equal pair's (tests/test_contacts.py): 2 zeta omega dt
     tol = 2 * zeta * (math.pi / T_C) * sim.dt + 1e-4
     assert abs(e - restitution(zeta)) / restitution(zeta) <= tol
@@ -216,20 +219,7 @@ def test_one_dashpot_for_every_contact_gives_each_pair_its_own_ratio(zeta, dampi
     m_ref = model_mass(0.95) if damping_mass == "lightest" else 1.0
     z = zeta * math.sqrt(m_ref / M_EFF)
     p = Params(damping_ratio=zeta, damping_mass=damping_mass, mu=0.0, kt=0.0, gravity=0.0, dt=T_C / 400)
-    sim = Simulation(
-        [[-0.5 * D_SMALL - 1e-9, 0.0], [0.5 * D_LARGE + 1e-9, 0.0]],
-        [D_SMALL, D_LARGE],
-        velocities=[[0.5, 0.0], [-0.5, 0.0]],
-        params=p,
-    )
-    started = False
-    while sim.time < 5.0:
-        sim.step(1)
-        started |= sim.contact_count > 0
-        if started and not sim.contact_count:
-            break
-    v = sim.velocities
-    e = v[1, 0] - v[0, 0]
+    e, sim = unequal_head_on(p)
     tol = 2 * z * (math.pi / T_C) * sim.dt + 1e-4
     assert abs(e - restitution(z)) / restitution(z) <= tol
     # and the pair's own reading differs by more than that (the test can tell them apart)
