@@ -117,6 +117,9 @@ properties:
       stop: {enum: [static, answer], description: "static: the whole heap at rest; answer: the hole's neighbourhood"}
       answer_margin: {type: number, minimum: 0}
       dt_safety: {type: [number, "null"], exclusiveMinimum: 0, exclusiveMaximum: 1}
+      hole_edges:
+        enum: [exact, lattice]
+        description: "exact: the hole's two border disks moved (at most d/20) so the free gap is w; lattice: whole floor sites removed only (0.3.0's hole)"
       equilibrium: {$ref: "#/$defs/equilibrium"}
   statistics:
     type: object

@@ -77,7 +77,7 @@ def test_touched_range_is_exactly_the_sites_within_reach():
     touching = 0
     for x, y in points:
         within = np.flatnonzero((x - sites) ** 2 + y * y < reach * reach)
-        kmin, kmax = touched_range(x, y, reach, x_left, spacing, 1.0 / spacing, n_floor)
+        kmin, kmax = touched_range(x, y, reach, sites, x_left, 1.0 / spacing)
         if within.size == 0:
             assert kmax < kmin, (x, y)
         else:
@@ -87,10 +87,66 @@ def test_touched_range_is_exactly_the_sites_within_reach():
     assert touching > 1000  # the sample really exercises contacts
 
 
+@pytest.mark.parametrize("w", [0.5, 1.0, 2.25, 2.5, 2.75, 4.0, 4.25, 4.75, 7.0])
+@pytest.mark.parametrize("length", [25.0, 50.0, 75.0, 125.0])
+def test_the_exact_hole_is_w_wide_and_moves_two_disks_by_at_most_half_a_disk(w, length):
+    from pilesim import Floor
+
+    f = Floor(length, w)
+    x, lattice, present = f.site_x(), Floor(length).site_x(), f.present().astype(bool)
+    assert f.gap == pytest.approx(w, abs=1e-12)
+    moved = np.flatnonzero(x != lattice)
+    assert moved.size <= 2 and np.abs(x - lattice).max() <= 0.05 + 1e-12
+    assert present[moved].all()  # the moved disks are the hole's borders
+    assert np.all(np.diff(x) > 0)  # still in order: the floor walk's one run of sites holds
+    # symmetric about x = 0, and no site left inside the hole
+    assert sorted(np.round(-x[present][x[present] < 0], 9))[:3] == sorted(np.round(x[present][x[present] > 0], 9))[:3]
+    assert not (present & (np.abs(x) < 0.5 * w)).any()
+
+
 @pytest.mark.parametrize("w, gap", [(4.0, 3.9), (4.25, 4.3), (4.5, 4.5), (4.75, 4.7), (1.0, 0.9), (0.0, 0.0)])
-def test_the_hole_as_built_is_the_gap_between_the_remaining_disks_edges(w, gap):
+def test_the_lattice_hole_is_the_gap_between_the_remaining_disks_edges(w, gap):
     # sites every 0.1 from -12.5; those with |x| < w/2 removed: at w = 4.25 the innermost left are at
     # +-2.2, whose edges (radius 0.05) leave 4.3 free
     from pilesim import Floor
 
-    assert Floor(25.0, w).gap == pytest.approx(gap, abs=1e-9)
+    assert Floor(25.0, w, hole_edges="lattice").gap == pytest.approx(gap, abs=1e-9)
+    assert Floor(25.0, w).gap == pytest.approx(w, abs=1e-12)
+
+
+@pytest.mark.parametrize("w", [1.0, 1.25, 1.5, 1.75])
+def test_a_disk_just_wider_than_the_exact_hole_rests_on_it_and_one_just_narrower_falls_through(w):
+    # the hole is the free gap: a disk of diameter w + 0.02 released touching the two border disks
+    # stays (each contact needs about 3 weights, 0.003 of overlap, and 0.01 would let it through);
+    # w - 0.02 touches nothing and falls. The lattice hole at a whole w is only w - 0.1 wide: there
+    # the narrower disk is caught too
+    from pilesim import Floor
+
+    for diameter, edges, stays in ((w + 0.02, "exact", True), (w - 0.02, "exact", False), (w - 0.02, "lattice", True)):
+        floor = Floor(10.0, w, hole_edges=edges)
+        border = 0.5 * (floor.gap + floor.grain_diameter)
+        rest = np.sqrt(max((0.5 * diameter + 0.05) ** 2 - border**2, 0.0))
+        sim = Simulation([[0.0, rest + 1e-3]], [diameter], params=Params(diameter_max=w + 0.02), floor=floor)
+        sim.run(8.0)
+        if stays and (edges == "exact" or w == round(w)):
+            assert sim.n == 1 and sim.left_through_hole == 0 and abs(sim.positions[0, 0]) < 1e-9, (diameter, edges)
+        elif not stays:
+            assert sim.n == 0 and sim.left_through_hole == 1, (diameter, edges)
+
+
+def test_touched_range_finds_the_sites_within_reach_across_moved_border_disks():
+    from pilesim import Floor
+    from pilesim.core.floor import touched_range
+
+    for w in (1.0, 2.25, 2.75):
+        floor = Floor(10.0, w)
+        sites, reach = floor.site_x(), 0.55
+        rng = np.random.default_rng(5)
+        edge = 0.5 * (w + 0.1)
+        for x, y in zip(rng.uniform(-edge - 0.7, edge + 0.7, 4000), rng.uniform(-0.6, 0.6, 4000)):
+            within = np.flatnonzero((x - sites) ** 2 + y * y < reach * reach)
+            kmin, kmax = touched_range(x, y, reach, sites, floor.x_left, 10.0)
+            if within.size == 0:
+                assert kmax < kmin, (w, x, y)
+            else:
+                assert (kmin, kmax) == (within[0], within[-1]), (w, x, y)

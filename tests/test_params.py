@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from pilesim import Floor, Params, Simulation, StabilityError
@@ -82,11 +83,18 @@ def test_bad_floor(kw):
 
 
 def test_floor_lattice_and_hole():
-    f = Floor(75.0, hole_width=5.0)
+    f = Floor(75.0, hole_width=5.0, hole_edges="lattice")
     x = f.site_x()
     assert f.n_sites == 751 and x[0] == -37.5 and x[-1] == pytest.approx(37.5)
     present = f.present().astype(bool)
     # the grains whose centres lie within w/2 of x = 0 are removed: 49 of them (|x| < 2.5)
     assert (~present).sum() == 49
     assert present[abs(x) >= 2.5 - 1e-9].all() and not present[abs(x) < 2.5 - 1e-9].any()
+    # the exact hole: the sites at +-2.6 move to +-2.55 (edges at +-2.5) and the 51 between go
+    exact = Floor(75.0, hole_width=5.0)
+    xe, kept = exact.site_x(), exact.present().astype(bool)
+    assert (~kept).sum() == 51 and np.flatnonzero(xe != x).tolist() == [349, 401]
+    assert xe[349] == -2.55 and xe[401] == 2.55 and kept[[349, 401]].all()
+    with pytest.raises(ValueError, match="hole_edges"):
+        Floor(75.0, 5.0, hole_edges="round")
     assert Floor(10.0).present().all()

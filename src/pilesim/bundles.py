@@ -43,12 +43,16 @@ def contact_law(p: Params) -> ContactLaw:
 
 
 def floor_geometry(floor: Floor | None, p: Params) -> tuple[tuple, tuple[float, float]]:
-    """((active, present, x_left, spacing, radius), (removal_y, half_span)) of ``floor``: grains
-    below ``removal_depth`` leave, counted through the hole within half the floor's length; no
-    floor: nothing to touch and no exit."""
+    """((active, present, site_x, x_left, spacing, radius, hole_left, hole_skip), (removal_y,
+    half_span)) of ``floor``: ``hole_left`` the present site left of the hole and ``hole_skip`` the
+    removed sites after it (-1, 0: no hole); grains below ``removal_depth`` leave, counted through
+    the hole within half the floor's length; no floor: nothing to touch and no exit."""
     if floor is None:
-        return (False, np.zeros(1, dtype=np.uint8), 0.0, 1.0, 0.0), (-math.inf, math.inf)
-    geometry = (True, floor.present(), float(floor.x_left), float(floor.grain_diameter), 0.5 * floor.grain_diameter)
+        return (False, np.zeros(1, dtype=np.uint8), np.zeros(1), 0.0, 1.0, 0.0, -1, 0), (-math.inf, math.inf)
+    spacing, present = float(floor.grain_diameter), floor.present()
+    removed = np.flatnonzero(present == 0)  # one run of sites: the hole
+    hole_left, hole_skip = (int(removed[0]) - 1, int(removed.size)) if removed.size else (-1, 0)
+    geometry = (True, present, floor.site_x(), float(floor.x_left), spacing, 0.5 * spacing, hole_left, hole_skip)
     return geometry, (-float(p.removal_depth), 0.5 * float(floor.length))
 
 
@@ -105,18 +109,22 @@ def new_verlet(cap: int, width: int, skin: float, cell_head=None) -> VerletList:
 
 
 def new_boundary(cap: int, floor_geometry: tuple, exit: tuple[float, float]) -> Boundary:
-    """The floor and exit of a scene for ``cap`` grains: ``floor_geometry`` (active, present, x_left,
-    spacing, radius), ``exit`` (removal_y, half_span); no grain holds a floor window yet."""
-    active, present, x_left, spacing, radius = floor_geometry
+    """The floor and exit of a scene for ``cap`` grains: ``floor_geometry`` (active, present, site_x,
+    x_left, spacing, radius, hole_left, hole_skip), ``exit`` (removal_y, half_span); no grain holds a
+    floor window yet."""
+    active, present, site_x, x_left, spacing, radius, hole_left, hole_skip = floor_geometry
     return Boundary(
         floor_active=active,
         present=present,
+        site_x=site_x,
         x_left=x_left,
         spacing=spacing,
         floor_radius=radius,
         window_start=np.full(cap, -1, dtype=np.int64),
         window_spring=np.zeros((cap, FLOOR_WINDOW)),
         scratch=np.zeros(FLOOR_WINDOW),
+        hole_left=hole_left,
+        hole_skip=hole_skip,
         removal_y=exit[0],
         half_span=exit[1],
     )
@@ -139,7 +147,8 @@ def open_contacts(n: int, grains: Grains, verlet: VerletList, boundary: Boundary
         for i in np.nonzero(b.window_start[:n] >= 0)[0]:
             k0 = b.window_start[i]
             for s in range(FLOOR_WINDOW):
-                k = k0 + s
+                # slots count present sites: past the hole's left border they skip the hole
+                k = k0 + s + (b.hole_skip if k0 <= b.hole_left < k0 + s else 0)
                 if k >= site_x.shape[0] or not b.present[k]:
                     continue
                 if (g.x[i] - site_x[k]) ** 2 + g.y[i] ** 2 < (0.5 * g.d[i] + r_floor) ** 2:
@@ -246,6 +255,8 @@ def restore_floor_springs(boundary: Boundary, grains, sites, springs) -> None:
         np.asarray(springs, dtype=np.float64),
         boundary.window_start,
         boundary.window_spring,
+        boundary.hole_left,
+        boundary.hole_skip,
     )
     if bad >= 0:
         raise ValueError(f"floor springs of grain {grains[bad]} span more than {FLOOR_WINDOW} sites")

@@ -21,7 +21,7 @@ from .equilibrium import (
     protocol_from_dict,
     relax,
 )
-from .params import Floor, Params, check_stage_dt_safety
+from .params import HOLE_EDGES, Floor, Params, check_stage_dt_safety
 from .pile import Pile, restore
 
 #: Discharges stop on looser thresholds than the bank piles: a grain in flight
@@ -64,6 +64,9 @@ class DischargeProtocol:
     #: none at family-wise 95 %), 3.4-3.5x cheaper than 0.08. Above it the margin is thin: at 0.48
     #: 5 of 32 discharges at L = 100 and 125 never came to rest; at 0.40 all did
     dt_safety: float | None = 0.32
+    #: how the hole is cut (:class:`Floor`): "exact", its border disks moved so that the free gap is
+    #: w; "lattice", whole floor sites removed only (0.3.0 and before: a gap within 0.1 of w)
+    hole_edges: str = "exact"
 
     def __post_init__(self) -> None:
         if self.stop not in ("static", "answer"):
@@ -73,6 +76,8 @@ class DischargeProtocol:
                 f"DischargeProtocol.answer_margin must be a finite number >= 0, got {self.answer_margin!r}"
             )
         check_stage_dt_safety("DischargeProtocol.dt_safety", self.dt_safety)
+        if self.hole_edges not in HOLE_EDGES:
+            raise ValueError(f"DischargeProtocol.hole_edges must be one of {HOLE_EDGES}, got {self.hole_edges!r}")
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -197,7 +202,7 @@ def discharge(
     w = _check_width(w)
     protocol = protocol or DischargeProtocol()
     wall0 = time.perf_counter()
-    floor = Floor(pile.length, hole_width=w)
+    floor = Floor(pile.length, hole_width=w, hole_edges=protocol.hole_edges)
     params = discharge_params(pile, params, protocol)
     sim = restore(pile, params, floor, name=f"discharge L={pile.length:g} pile={pile.pile_id} w={w:g}")
     hook = None

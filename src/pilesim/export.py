@@ -50,6 +50,7 @@ class Frame:
     length: float
     hole_width: float
     contacts: dict = field(default_factory=dict)
+    hole_edges: str = "exact"
     arch: np.ndarray | None = None
     left_through_hole: int = 0
 
@@ -87,6 +88,7 @@ def frame_of(sim, floor: Floor, *, with_arch: bool = True) -> Frame:
         floor_d=floor.grain_diameter,
         length=floor.length,
         hole_width=floor.hole_width,
+        hole_edges=floor.hole_edges,
         contacts=c,
         arch=arch,
         left_through_hole=sim.left_through_hole,
@@ -193,7 +195,7 @@ def vtk_polydata(frame: Frame) -> str:
     kind = np.concatenate([np.full(f.n, MOBILE), np.full(n_floor, FLOOR)])
     arch = np.concatenate([_in_arch(f).astype(int), np.zeros(n_floor, dtype=int)])
     # floor contacts end on the floor disk's vertex: its index among the present sites
-    present_index = np.cumsum(Floor(f.length, f.hole_width).present()) - 1
+    present_index = np.cumsum(Floor(f.length, f.hole_width, f.floor_d, f.hole_edges).present()) - 1
     pair_a, pair_b = np.asarray(c["pair_i"], np.int64), np.asarray(c["pair_j"], np.int64)
     floor_a = np.asarray(c["floor_i"], np.int64)
     floor_b = f.n + present_index[np.asarray(c["floor_site"], np.int64)] if floor_a.size else floor_a
@@ -267,7 +269,8 @@ def contact_segments(frame) -> pd.DataFrame:
     with their normal and tangential forces: what a force-chain drawing needs."""
     c = frame.contacts
     i, j, k = c["pair_i"], c["pair_j"], c["floor_i"]
-    site_x = Floor(frame.length, frame.hole_width, frame.floor_d).site_x()[np.asarray(c["floor_site"], np.int64)]
+    floor = Floor(frame.length, frame.hole_width, frame.floor_d, frame.hole_edges)
+    site_x = floor.site_x()[np.asarray(c["floor_site"], np.int64)]
     return pd.DataFrame(
         {
             "x0": np.concatenate([frame.x[i], frame.x[k]]),

@@ -14,6 +14,9 @@ DAMPING_MASSES = ("pair", "lightest", "heaviest")
 TANGENTIAL_LAWS = ("truncated", "printed")
 #: the unit k_n and k_t are given in: a grain's weight per d, or the weight of a complete stack on L
 FORCE_UNITS = ("grain", "stack")
+#: how the hole is cut: its two border disks moved so the free gap is w ("exact"), or only
+#: whole lattice sites removed ("lattice", the hole of 0.3.0 and before: a gap within 0.1 of w)
+HOLE_EDGES = ("exact", "lattice")
 
 
 def stack_grains(length: float) -> int:
@@ -103,7 +106,7 @@ class Params:
             # the engine refuses a step equal to the bound, so 1 is not admissible either
             raise ValueError(f"Params.dt_safety must be in (0, 1), got {self.dt_safety!r}")
         if self.max_overlap >= 0.3:
-            # the floor-spring window (core.floor.FLOOR_WINDOW) is sized for overlaps below 0.3 d
+            # the floor-spring window (core.floor.floor_window) is sized for overlaps below 0.3 d
             raise ValueError(f"Params.max_overlap must be < 0.3, got {self.max_overlap!r}")
         if self.dt is not None and (
             not isinstance(self.dt, (int, float)) or not math.isfinite(self.dt) or self.dt <= 0
@@ -188,13 +191,18 @@ class Params:
 
 @dataclass(frozen=True)
 class Floor:
-    """The substrate: touching fixed disks of diameter d/10 centred on y = 0,
-    spanning x in [-length/2, length/2], with the grains whose centres lie
-    within hole_width/2 of x = 0 removed (the outlet)."""
+    """The substrate: touching fixed disks of diameter d/10 centred on y = 0, spanning x in
+    [-length/2, length/2], with an outlet of hole_width at x = 0 (docs/model.md, "Discharge").
+
+    ``hole_edges`` "exact": on each side the lattice site nearest to the hole's edge disk, at
+    |x| = w/2 + d/20, is moved there (by at most half a substrate disk) and the sites between the
+    two are removed, so the free gap between the edges of the disks that remain is w; "lattice":
+    the sites whose centres lie within w/2 of x = 0 are removed and none is moved."""
 
     length: float
     hole_width: float = 0.0
     grain_diameter: float = field(default=FLOOR_GRAIN_DIAMETER)
+    hole_edges: str = "exact"
 
     def __post_init__(self) -> None:
         for name in ("length", "hole_width", "grain_diameter"):
@@ -207,6 +215,8 @@ class Floor:
             raise ValueError(f"Floor.hole_width must be >= 0, got {self.hole_width!r}")
         if self.grain_diameter <= 0:
             raise ValueError(f"Floor.grain_diameter must be > 0, got {self.grain_diameter!r}")
+        if self.hole_edges not in HOLE_EDGES:
+            raise ValueError(f"Floor.hole_edges must be one of {HOLE_EDGES}, got {self.hole_edges!r}")
 
     @property
     def n_sites(self) -> int:
@@ -216,17 +226,41 @@ class Floor:
     def x_left(self) -> float:
         return -0.5 * self.length
 
-    def site_x(self):
+    def _lattice_x(self):
         import numpy as np
 
         return self.x_left + self.grain_diameter * np.arange(self.n_sites)
 
+    def _edge_sites(self) -> tuple[int, int] | None:
+        """The lattice sites that become the hole's border disks under "exact" (None: no such hole)."""
+        import numpy as np
+
+        if self.hole_edges != "exact" or self.hole_width <= 0:
+            return None
+        x, edge = self._lattice_x(), 0.5 * (self.hole_width + self.grain_diameter)
+        # the site within half a spacing of each edge, the outer one at a tie (a tolerance so that
+        # the rounding of the lattice does not break a tie differently on the two sides)
+        half = 0.5 * self.grain_diameter + 1e-9
+        left, right = int(np.flatnonzero(x >= -edge - half)[0]), int(np.flatnonzero(x <= edge + half)[-1])
+        if x[left] > -edge + half or x[right] < edge - half:
+            return None  # the hole is as wide as the floor: no border disk to move
+        return left, right
+
+    def site_x(self):
+        """x of every lattice site (the border disks moved under "exact")."""
+        x = self._lattice_x()
+        edges = self._edge_sites()
+        if edges is not None:
+            edge = 0.5 * (self.hole_width + self.grain_diameter)
+            x[edges[0]], x[edges[1]] = -edge, edge
+        return x
+
     @property
     def gap(self) -> float:
         """The hole as built: the free gap between the edges of the innermost floor disks that remain
-        on either side of x = 0 (0 without a hole; the floor's length if none remains).  Only sites
-        are removed, so on the d/10 lattice it is w - 0.1 at a whole w, w at x.5, w + 0.05 at x.25
-        and w - 0.05 at x.75 (docs/model.md, "Discharge")."""
+        on either side of x = 0 (0 without a hole; the floor's length if none remains): w under
+        "exact"; under "lattice" w - 0.1 at a whole w, w at x.5, w + 0.05 at x.25 and w - 0.05 at
+        x.75 (docs/model.md, "Discharge")."""
 
         if self.hole_width <= 0:
             return 0.0
@@ -240,5 +274,9 @@ class Floor:
         """uint8 mask of the lattice sites that still hold a floor grain."""
         import numpy as np
 
+        edges = self._edge_sites()
+        if edges is not None:
+            k = np.arange(self.n_sites)
+            return ((k <= edges[0]) | (k >= edges[1])).astype(np.uint8)
         # a tolerance so that a site exactly on the hole's edge stays, whatever the rounding
-        return (np.abs(self.site_x()) >= 0.5 * self.hole_width - 1e-9).astype(np.uint8)
+        return (np.abs(self._lattice_x()) >= 0.5 * self.hole_width - 1e-9).astype(np.uint8)

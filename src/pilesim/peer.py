@@ -37,7 +37,7 @@ HOLE = 5.0
 def lammps_input(pile, steps: int, dt: float, params: Params) -> tuple[str, str, int]:
     """(data file, input script, floor atoms) for the standard scene."""
     g = pile.grains
-    floor = Floor(pile.length, HOLE)
+    floor = Floor(pile.length, HOLE, hole_edges="lattice")  # the bench scene's floor
     sites = floor.site_x()[floor.present().astype(bool)]
     n, n_floor = pile.n, sites.size
     # 2-D: LAMMPS takes mass = density * pi r^2; pilesim's m = d^2 / d_max^2 gives one density

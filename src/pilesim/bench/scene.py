@@ -25,7 +25,10 @@ SCENE_SKIN = 0.3
 
 
 def standard_scene(pile: Pile, params: Params, hole_width: float = 5.0):
-    return restore(pile, params, Floor(pile.length, hole_width), name="bench L=75 w=5")
+    # the hole of 0.3.0 (whole sites removed): the scene, its sha256 and its rate compare across
+    # commits; the exact hole moves two floor disks by 0.05 and changes the bits, not the cost
+    floor = Floor(pile.length, hole_width, hole_edges="lattice")
+    return restore(pile, params, floor, name="bench L=75 w=5")
 
 
 def state_digest(sim) -> str:

@@ -7,7 +7,7 @@ from numba import njit
 
 from .compile import KERNEL
 from .contacts import contact_force, distance_and_inverse, normal_force, tracked_peak
-from .floor import FLOOR_WINDOW, site_offset, touched_range
+from .floor import FLOOR_WINDOW, site_offset, touched_range, window_slot
 from .state import FloatInfo, IntInfo, Status
 
 
@@ -32,12 +32,12 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
     d, m, fx, fy, tq = grains.d, grains.m, grains.fx, grains.fy, grains.tq
     nbr, spring, gamma, count = verlet.nbr, verlet.spring, verlet.gamma, verlet.count
     use_floor, floor_present = boundary.floor_active, boundary.present
-    x_left, spacing, floor_radius = boundary.x_left, boundary.spacing, boundary.floor_radius
+    site_x, x_left, floor_radius = boundary.site_x, boundary.x_left, boundary.floor_radius
     window_start, window_spring, scratch = boundary.window_start, boundary.window_spring, boundary.scratch
     kn, kt, mu, gamma_coef = law.kn, law.kt, law.mu, law.gamma_coef
     clip_tensile, friction, gravity, max_overlap = law.clip_tensile, law.friction, law.gravity, law.max_overlap
     info_i, info_f, damping_mass, spring_kept = run.info_i, run.info_f, law.damping_mass, law.spring_kept
-    n_floor, inv_spacing = floor_present.shape[0], 1.0 / spacing
+    inv_spacing, hole_left, hole_skip = 1.0 / boundary.spacing, boundary.hole_left, boundary.hole_skip
     contacts, sliding = 0, 0
     floor_fx, floor_fy = 0.0, 0.0
     peak = info_f[FloatInfo.PEAK_OVERLAP]
@@ -88,7 +88,7 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
         if use_floor:
             had_window = window_start[i] >= 0
             reach = ri + floor_radius
-            kmin, kmax = touched_range(xi, yi, reach, x_left, spacing, inv_spacing, n_floor)
+            kmin, kmax = touched_range(xi, yi, reach, site_x, x_left, inv_spacing)
             if kmax >= kmin or had_window:
                 old_start = window_start[i]
                 if had_window:  # a grain without a window holds no floor springs (all zero)
@@ -102,12 +102,12 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                 for k in range(kmin, kmax + 1):
                     if floor_present[k] == 0:
                         continue
-                    dx, r2 = site_offset(xi, y2, x_left, spacing, k)
+                    dx, r2 = site_offset(xi, y2, site_x, k)
                     if first < 0:
                         first = k
                         window_start[i] = k
                         gamma_floor = gamma_coef * math.sqrt(m[i] if damping_mass <= 0.0 else damping_mass)
-                    elif k - first + 1 > FLOOR_WINDOW:
+                    elif window_slot(k, first, hole_left, hole_skip) + 1 > FLOOR_WINDOW:
                         return overlap_failure(info_i, info_f, i, -1, reach - abs(yi))
                     r, inv_r = distance_and_inverse(r2)
                     overlap = reach - r
@@ -117,13 +117,13 @@ def compute_forces(n, grains, verlet, boundary, law, dt, run):
                     nx = dx * inv_r
                     ny = yi * inv_r
                     fn = normal_force(overlap, vxi * nx + vyi * ny, kn, gamma_floor, clip_tensile)
-                    slot = k - old_start
+                    slot = window_slot(k, old_start, hole_left, hole_skip)
                     s_old = 0.0
                     if old_start >= 0 and slot >= 0 and slot < FLOOR_WINDOW:
                         s_old = scratch[slot]
                     v_slide = -vxi * ny + vyi * nx - ri * omi
                     px, py, f, ft, slid = contact_force(fn, nx, ny, s_old, v_slide, kt, dt, mu, friction, spring_kept)
-                    window_spring[i, k - first] = f
+                    window_spring[i, window_slot(k, first, hole_left, hole_skip)] = f
                     sliding += slid
                     tqi -= ri * ft
                     contacts += 1

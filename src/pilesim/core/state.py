@@ -105,18 +105,22 @@ class VerletList(NamedTuple):
 
 
 class Boundary(NamedTuple):
-    """The floor lattice (``floor_active`` False: no floor) with each grain's
-    window of floor springs, and the exit: a grain whose centre falls below
-    ``removal_y`` leaves, through the hole if |x| <= ``half_span``."""
+    """The floor lattice (``floor_active`` False: no floor; ``site_x`` every site's x, the hole's
+    border disks moved) with each grain's window of floor springs over the present sites (the
+    ``hole_skip`` removed sites after site ``hole_left`` skipped), and the exit: a grain whose
+    centre falls below ``removal_y`` leaves, through the hole if |x| <= ``half_span``."""
 
     floor_active: bool
     present: np.ndarray
+    site_x: np.ndarray
     x_left: float
     spacing: float
     floor_radius: float
     window_start: np.ndarray
     window_spring: np.ndarray
     scratch: np.ndarray
+    hole_left: int
+    hole_skip: int
     removal_y: float
     half_span: float
 
