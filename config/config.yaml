@@ -7,6 +7,11 @@
 # 32 piles where they are cheap (with 32, w_c(25) had an interval of +-0.215; 48 cost 9 s of wall),
 # fewer where they are not.
 lengths: [25, 50, 75, 100, 125]
+# The protocol the calibration rule chose from the paper's grains per pile (docs/reproduction.md,
+# "The rule applied"): the tensile normal force clipped, and "5 % dispersion" read as a standard
+# deviation (d uniform in 1 +- 0.05 sqrt(3)). Params' own defaults are the literal reading (the
+# scenario `literal` below); every configuration run with this file inherits these three values.
+params: {clip_tensile: true, diameter_min: 0.9134, diameter_max: 1.0866}
 # The 0.5 grid for every pile, then the two widths of the 0.25 grid beside each L's coarse sigma_h
 # maximum (a checkpoint after every coarse discharge): at L = 75 ... 125 the whole drop of sigma_h
 # falls between two or three coarse points, and on the coarse grid alone one sample fitted spikes
@@ -25,12 +30,15 @@ seed: 2010
 figures:
   fig2: {widths: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]}
 
-# Beyond the paper (snakemake --cores 2 beyond; the default target does not run them):
-# the paper's size dispersion is the study above (d in [0.95, 1.05]); the first two widen it,
-# at the same mean diameter, the third clips the tensile normal force; each with half its piles,
-# at the three smaller sizes (their Figs 1 and 2 at L = 75 even under a configuration that
-# draws the study's at another size).
+# Beyond the paper (snakemake --cores 2 beyond; the default target does not run them).
+# `literal`: the paper's open choices read literally (0.2.0's protocol: the force law unclipped,
+# d uniform in [0.95, 1.05]) at every size with the study's piles, for the predictions side by side
+# (docs/reproduction.md). The dispersion scenarios widen the study's size range at the same mean
+# diameter, with half its piles at the three smaller sizes (their Figs 1 and 2 at L = 75 even
+# under a configuration that draws the study's at another size).
 scenarios:
+  literal:
+    params: {clip_tensile: false, diameter_min: 0.95, diameter_max: 1.05}
   dispersion_20:
     params: {diameter_min: 0.8, diameter_max: 1.2}
     lengths: [25, 50, 75]
@@ -39,13 +47,6 @@ scenarios:
     figures: {fig1: {length: 75}, fig2: {length: 75}}
   dispersion_40:
     params: {diameter_min: 0.6, diameter_max: 1.4}
-    lengths: [25, 50, 75]
-    piles: {25: 32, 50: 16, 75: 16}
-    chunk_size: {25: 32, 50: 16, 75: 8}
-    figures: {fig1: {length: 75}, fig2: {length: 75}}
-  # the open choice that moves N most (results/verification/pile_count.md): does w_c move too?
-  clipped:
-    params: {clip_tensile: true}
     lengths: [25, 50, 75]
     piles: {25: 32, 50: 16, 75: 16}
     chunk_size: {25: 32, 50: 16, 75: 8}
