@@ -237,6 +237,30 @@ properties:
         items: {type: integer, minimum: 0}
         minItems: 2
         uniqueItems: true
+      sleep_bound_lengths:
+        description: "L of the study of what sleeping grains could save in the deposition (`results/verification/sleep_bound.csv`): the share of the rain's and the relaxation's grain-steps on grains that are still"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+      sleep_bound_piles:
+        description: "its piles per L (the bank's own: the same seed and protocol)"
+        type: array
+        items: {type: integer, minimum: 1}
+      sleep_bound_speeds:
+        description: "speed thresholds (sqrt(g d̄)): a still grain's speed and surface spin speed |ω| d/2 are below it"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+      sleep_bound_forces:
+        description: "force thresholds: a still grain's net force and torque changed by less than this many of its weight (and weight times radius) since the last sample"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+      sleep_bound_rest_samples:
+        description: "samples a grain must have been still before its grain-steps count as asleep (the time to fall asleep)"
+        type: integer
+        minimum: 0
+      sleep_bound_sample_steps:
+        description: "steps between two samples of the state"
+        type: integer
+        minimum: 1
       refine_lengths:
         description: "L of the study of what a refined width grid buys (`results/verification/refinement.csv`)"
         type: array

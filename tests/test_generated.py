@@ -107,3 +107,80 @@ def test_a_run_that_is_not_finished_is_one_line_and_exit_2(tmp_path, capsys):
 def test_a_file_without_the_markers_is_refused():
     with pytest.raises(ValueError, match="no generated block"):
         replace_block("no markers", RESULTS, ["x"])
+
+
+def _comparison(value_n, value_wc, verdict_wc):
+    return pd.DataFrame(
+        {
+            "quantity": ["N", "w_c(inf): linear extrapolation"],
+            "L": [25.0, float("nan")],
+            "paper": [30.0, 5.0],
+            "paper_error": [10.0, 0.1],
+            "paper_error_kind": ["spread", "standard_error"],
+            "paper_reads": ["", ""],
+            "pilesim": [value_n, value_wc],
+            "pilesim_lo": [value_n - 2, value_wc - 0.3],
+            "pilesim_hi": [value_n + 2, value_wc + 0.3],
+            "verdict": ["differs", verdict_wc],
+        }
+    )
+
+
+def _summary(w_c, ok, flag=None):
+    return pd.DataFrame(
+        {
+            "L": ["25", "50", "inf"],
+            "w_c": [2.0, w_c, 5.0],
+            "w_c_lo": [1.8, w_c - 0.1, 4.7],
+            "w_c_hi": [2.2, w_c + 0.1, 5.3],
+            "peak_fit_ok": [True, ok, None],
+            "peak_flag": [None, flag, None],
+        }
+    )
+
+
+def test_the_two_protocols_stand_side_by_side_row_by_row(tmp_path):
+    from pilesim.analysis.side_by_side import side_by_side_markdown
+
+    table = side_by_side_markdown(
+        {
+            "default": (_comparison(40.0, 4.9, "agrees"), _summary(3.5, True)),
+            "literal": (_comparison(49.0, 5.6, "differs").iloc[[1]], _summary(3.4, False, "peak not resolved: narrow")),
+        }
+    )
+    lines = table.splitlines()
+    assert lines[0] == "| quantity | L | paper | default [interval] | verdict | literal [interval] | verdict |"
+    # a row the second protocol lacks says so; the paper's cell is its value and error
+    assert "| N | 25 | 30 ± 10 | 40 [38, 42] | differs | — | not run |" in lines
+    assert (
+        "| w_c(inf): linear extrapolation |  | 5 ± 0.1 | 4.9 [4.6, 5.2] | agrees | 5.6 [5.3, 5.9] | differs |" in lines
+    )
+    # w_c(L) from each summary; a flagged peak gives no value, and its flag is the verdict
+    row = next(r for r in lines if r.startswith("| w_c(L)") and "| 50 |" in r)
+    assert "| 3.5 [3.4, 3.6] | prediction | — | peak not resolved: narrow |" in row
+    assert not any("| inf |" in r for r in lines)
+    assert table.rstrip().endswith("literal: 1 differs, 1 prediction, 1 peak not resolved: narrow.")
+
+
+def test_the_side_by_side_block_is_written_when_the_literal_scenario_has_run(tmp_path):
+    from pilesim.generated import SIDE_BY_SIDE
+
+    run, repo = make_run(tmp_path / "run"), make_repo(tmp_path / "repo")
+    page = repo / "docs" / "reproduction.md"
+    page.write_text(page.read_text() + f"\n{SIDE_BY_SIDE[0]}\nold\n{SIDE_BY_SIDE[1]}\n")
+    _comparison(40.0, 4.9, "agrees").to_csv(run / "results" / "paper_comparison.csv", index=False)
+    _summary(3.5, True).to_csv(run / "results" / "summary.csv", index=False)
+    assert cli.main(["readme", "--run", str(run), "--repo", str(repo), "--commit", "abc1234"]) == 0
+    assert "old" in block_of(page.read_text(), SIDE_BY_SIDE)  # no literal scenario: left as it was
+    literal = run / "scenarios" / "literal" / "results"
+    literal.mkdir(parents=True)
+    _comparison(49.0, 5.6, "differs").to_csv(literal / "paper_comparison.csv", index=False)
+    _summary(3.4, True).to_csv(literal / "summary.csv", index=False)
+    assert cli.main(["readme", "--run", str(run), "--repo", str(repo), "--commit", "abc1234"]) == 0
+    block = block_of(page.read_text(), SIDE_BY_SIDE)
+    lines = [r for r in block.splitlines() if r]
+    assert lines[0].startswith("pilesim 9.9 at commit abc1234;")
+    assert (
+        "for the scenario `literal` after the default study" in lines[1]
+        and "| N | 25 | 30 ± 10 | 40 [38, 42] | differs | 49 [47, 51] | differs |" in block
+    )

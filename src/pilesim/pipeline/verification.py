@@ -383,6 +383,14 @@ def verification_pile_count(settings: dict, seed: int, paper_values: str, out_cs
     write_text(pile_count_markdown(table, paper), out_md)
 
 
+def verification_sleep_bound(settings: dict, physics: dict, protocol: dict, seed: int, out: str) -> None:
+    """The still grains' share of the study's depositions (the bound on sleeping grains' saving)."""
+    from ..verification.sleep_bound import sleep_bound
+
+    table = sleep_bound(make_params(physics), make_deposition(protocol), seed=seed, **settings)
+    _verification_table("sleep_bound", table, out)
+
+
 def verification_figures(work_precision: str, statistical: str, piles: str, outputs: Sequence[str]) -> None:
     from ..plots import verification as vp
 

@@ -26,7 +26,9 @@ class VerificationSettings:
     length and width grids of the study of what a refined grid buys (each grid as the
     configuration's ``widths``); ``scatter_*``: the lengths, piles per bank at each and seeds (one bank per
     seed and length) of the study of w_c's bootstrap error against the scatter of independent banks
-    (the default study's pile counts at L = 25 and 50)."""
+    (the default study's pile counts at L = 25 and 50); ``sleep_bound_*``: the lengths, piles per
+    length, speed and force thresholds, samples at rest before a grain may sleep and steps between
+    samples of the study of what sleeping grains could save in the deposition."""
 
     length: float = 25.0
     piles: int = 8
@@ -73,6 +75,12 @@ class VerificationSettings:
     scatter_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
     scatter_piles: tuple[int, ...] = (48, 32, 24)
     scatter_seeds: tuple[int, ...] = tuple(range(11, 27))
+    sleep_bound_lengths: tuple[float, ...] = (25.0, 50.0, 75.0, 100.0, 125.0)
+    sleep_bound_piles: tuple[int, ...] = (2, 2, 1, 1, 1)
+    sleep_bound_speeds: tuple[float, ...] = (1e-2, 1e-3, 1e-4)
+    sleep_bound_forces: tuple[float, ...] = (1e-1, 1e-2, 1e-3)
+    sleep_bound_rest_samples: int = 2
+    sleep_bound_sample_steps: int = 200
     refine_grids: dict = field(
         default_factory=lambda: {
             "uniform_0.5": {"min": 1.0, "max": 7.0, "step": 0.5},
