@@ -32,10 +32,10 @@ def test_a_grain_at_rest_in_a_groove_is_still_and_a_falling_one_is_not():
 
 
 def test_a_grain_whose_load_changes_is_not_still():
-    # a grain at rest on the floor with a second one landing on it: the load changes, no sleep
+    # a grain at rest on the floor with a second one dropped onto it: the load changes, no sleep
     sim = Simulation([[0.05, 0.5475], [0.05, 1.6]], [1.0, 1.0], floor=Floor(10.0))
     sampler = _Sampler(speeds=(1e-1,), forces=(1e-3,), rest_samples=0, sample_steps=20)
-    _sample_every(sim, sampler, 10)  # 200 steps: the upper grain lands on the lower one
+    _sample_every(sim, sampler, 10)  # 200 steps: the upper grain hits the lower one
     assert sampler.asleep.get((0, 0), 0.0) < 0.5 * sampler.totals[0]
 
 
