@@ -33,8 +33,7 @@ def test_hole_wider_than_the_floor_empties_the_pile(pile):
 
 
 def test_hole_narrower_than_the_smallest_grain_lets_nothing_through(pile):
-    # w = 0.9 removes the sites |x| < 0.45: the gap between the floor grains left
-    # at +-0.5 is 0.9, less than d_min = 0.95
+    # w = 0.9: the floor disks left at +-0.5 leave a gap of 0.9, less than d_min = 0.95
     r = discharge(pile, 0.9)
     assert r.avalanche_size == 0
 
@@ -45,6 +44,17 @@ def test_a_wide_hole_discharges_and_the_counts_add_up(pile):
     assert r.avalanche_size + r.side_losses + len(r.grains) == pile.n
     row = r.row()
     assert row["centre_height_over_L"] == pytest.approx(r.centre_height / 25.0)
+
+
+@pytest.mark.parametrize("w", [2.25, 4.0])
+def test_every_row_records_the_hole_as_built_which_is_w(pile, w):
+    # the exact hole: the free gap between the remaining floor disks' edges is w (the lattice hole of
+    # 0.3.0 was 2.3 and 3.9 wide at these widths), so the fits, made against w, are made against it
+    assert discharge(pile, w).row()["hole_gap"] == pytest.approx(w, abs=1e-12)
+    lattice = DischargeProtocol(hole_edges="lattice")
+    assert discharge(pile, w, protocol=lattice).row()["hole_gap"] == pytest.approx({2.25: 2.3, 4.0: 3.9}[w])
+    with pytest.raises(ValueError, match="hole_edges"):
+        DischargeProtocol(hole_edges="wide")
 
 
 def test_blocked_outlet_has_an_arch_anchored_on_both_sides(pile):
