@@ -271,7 +271,9 @@ def calibration_tables(piles_csv: Path) -> str:
 
     records = pd.read_csv(piles_csv)
     paper = {float(e["L"]): (float(e["value"]), float(e["error"])) for e in paper_values()["grains_per_pile"]}
-    default_study_s = latest_measure(piles_csv.parent / "history.csv", "default_study_wall_s")
+    # the cost clause was fixed with the default study's wall at the rule's writing (df0e2d9's run, the
+    # reading of 0.2.0 that docs/calibration_piles.csv calls "default"), not a later default's
+    default_study_s = measure_at(piles_csv.parent / "history.csv", "default_study_wall_s", CALIBRATION_WALL_COMMIT)
     combined = records["choice"].str.contains("+", regex=False)
     parts, chosen = [], False
     # the combinations are the rule's candidates only when no single reading passes
@@ -289,9 +291,14 @@ def paper_values() -> dict:
     return read_yaml(Path(__file__).resolve().parent / "data" / "paper_values.yaml")
 
 
-def latest_measure(history: Path, measure: str) -> float:
+#: the commit whose default study's wall the calibration rule's cost clause is measured against
+CALIBRATION_WALL_COMMIT = "df0e2d9"
+
+
+def measure_at(history: Path, measure: str, commit: str | None = None) -> float:
+    """A measure of docs/history.csv: its row at ``commit``, or its most recent row (None)."""
     with history.open() as fh:
-        rows = [r for r in csv.DictReader(fh) if r["measure"] == measure]
+        rows = [r for r in csv.DictReader(fh) if r["measure"] == measure and commit in (None, r["commit"])]
     return float(rows[-1]["value"])
 
 
