@@ -57,7 +57,7 @@ MEASURES = (
     (
         "paper_core_hours",
         "`config/paper.yaml`, predicted core-hours",
-        "≤ 100",
+        "≤ 50 (moonshot ≤ 25)",
         "`python -m pilesim.cost --configfile config/paper.yaml --cores 256`",
     ),
     (
@@ -69,8 +69,14 @@ MEASURES = (
     (
         "paper_uniform_core_hours",
         "`config/paper_uniform.yaml`, predicted core-hours",
-        "none (the uniform grid, for comparison)",
+        "≤ 90",
         "`python -m pilesim.cost --configfile config/paper_uniform.yaml --cores 256`",
+    ),
+    (
+        "sleep_bound_paper_deposition",
+        "the most sleeping grains could speed up `config/paper.yaml`'s deposition (the loosest thresholds)",
+        "≥ 1.5 to build them",
+        "`snakemake --cores 2 results/verification/sleep_bound.csv`, weighted by the deposition's core-hours",
     ),
     (
         "api_workload_vs_6d577fb",
