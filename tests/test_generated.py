@@ -181,6 +181,6 @@ def test_the_side_by_side_block_is_written_when_the_literal_scenario_has_run(tmp
     lines = [r for r in block.splitlines() if r]
     assert lines[0].startswith("pilesim 9.9 at commit abc1234;")
     assert (
-        "for the scenario `literal` after the default study" in lines[1]
+        lines[1].startswith("The scenario `literal`, one of `snakemake beyond`'s: pilesim 9.9")
         and "| N | 25 | 30 ± 10 | 40 [38, 42] | differs | 49 [47, 51] | differs |" in block
     )

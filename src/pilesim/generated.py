@@ -364,7 +364,7 @@ def write_blocks(run: Run, repo: Path, commit: str | None = None) -> list[str]:
                 "literal": (pd.read_csv(literal / "paper_comparison.csv"), pd.read_csv(literal / "summary.csv")),
             }
         )
-        lines = [line, provenance(run, commit, beyond=True).replace("`snakemake beyond`", "the scenario `literal`")]
+        lines = [line, "The scenario `literal`, one of `snakemake beyond`'s: " + provenance(run, commit, beyond=True)]
         write_text(replace_block(reproduction.read_text(), SIDE_BY_SIDE, [*lines, table]), reproduction)
         written.append(f"{reproduction} (side by side)")
     findings = run.results / "beyond" / "findings.md"
