@@ -354,7 +354,9 @@ def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors(
     # sigma_h maximum, after the coarse grid (whose rows are those of the bank without refinement)
     coarse = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]
     grid = {"min": 1.0, "max": 4.0, "step": 0.5, "refine": {"step": 0.25, "half_width": 0.5}}
-    d = bank_discharges(25.0, 8, 3, coarse, refinement=grid)
+    # 0.3.0's hole (whole floor sites removed): the bank of 0.3.0, bit for bit
+    lattice = DischargeProtocol(hole_edges="lattice")
+    d = bank_discharges(25.0, 8, 3, coarse, protocol=lattice, refinement=grid)
     assert set(d["seed"]) == {3}
     on_grid = d[d["w"].isin(coarse)]
     assert len(on_grid) == 8 * 7
@@ -364,7 +366,8 @@ def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors(
     row = critical_width_of_bank(d, replicates=50)
     assert row["L"] == 25.0 and row["seed"] == 3 and row["piles"] == 8
     # this bank's fit (8 piles) is a peak narrower than the 0.25 grid: since 0.3.0 it is flagged "peak
-    # not resolved", and a flagged bank gives the scatter study no w_c (nor an interval)
+    # not resolved", and a flagged bank gives the scatter study no w_c (nor an interval). (With the
+    # exact hole of 0.4.0 the same piles give a resolved peak: the seed-5 bank below plays that part.)
     from pilesim.analysis.fits import NOT_RESOLVED
 
     assert row["flag"].startswith(NOT_RESOLVED) and "full width at half maximum" in row["flag"]

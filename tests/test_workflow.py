@@ -10,6 +10,8 @@ import pytest
 import yaml
 from conftest import REPO, copy_workflow, snakemake
 
+import pilesim
+
 
 def planned_jobs(workdir, configfile):
     """{rule: count} of a dry run: {} only where Snakemake says there is nothing to be done; a plan it
@@ -111,7 +113,7 @@ def test_pilesim_readme_rewrites_every_generated_block_from_the_run(project, tmp
     proc = subprocess.run(cmd, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     block = block_of((repo / "README.md").read_text(), RESULTS)
-    assert block.startswith("pilesim 0.3.0 at commit abc1234; ") and "numerics portable" in block
+    assert block.startswith(f"pilesim {pilesim.__version__} at commit abc1234; ") and "numerics portable" in block
     assert "from the first job to the last" in block and "The paper, side by side:" in block
     assert (project / "results" / "summary.md").read_text().strip() in block
     for name in ("fig5.png", "fig4.png"):
