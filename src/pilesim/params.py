@@ -106,7 +106,7 @@ class Params:
             # the engine refuses a step equal to the bound, so 1 is not admissible either
             raise ValueError(f"Params.dt_safety must be in (0, 1), got {self.dt_safety!r}")
         if self.max_overlap >= 0.3:
-            # the floor-spring window (core.floor.floor_window) is sized for overlaps below 0.3 d
+            # the floor-spring window (core.floor.FLOOR_WINDOW) is sized for overlaps below 0.3 d
             raise ValueError(f"Params.max_overlap must be < 0.3, got {self.max_overlap!r}")
         if self.dt is not None and (
             not isinstance(self.dt, (int, float)) or not math.isfinite(self.dt) or self.dt <= 0

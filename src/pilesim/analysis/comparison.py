@@ -187,7 +187,8 @@ def paper_comparison(
     return pd.DataFrame(rows)
 
 
-def _num(x, fmt="{:.3g}") -> str:
+def number_cell(x, fmt="{:.3g}") -> str:
+    """``x`` formatted for a table cell; empty for a missing or non-finite value."""
     return "" if x is None or (isinstance(x, float) and not np.isfinite(x)) else fmt.format(x)
 
 
@@ -207,17 +208,17 @@ def comparison_markdown(table: pd.DataFrame, paper: dict, confidence: float) -> 
         paper_cell = (
             r.get("paper_reads") or (("+" if r["paper"] > 0 else "−") + " (trend)")
             if r["paper_error_kind"] == ""
-            else f"{_num(r['paper'])} ± {_num(r['paper_error'])} ({r['paper_error_kind']})"
+            else f"{number_cell(r['paper'])} ± {number_cell(r['paper_error'])} ({r['paper_error_kind']})"
         )
         interval = (
-            f" [{_num(r['pilesim_lo'])}, {_num(r['pilesim_hi'])}]"
+            f" [{number_cell(r['pilesim_lo'])}, {number_cell(r['pilesim_hi'])}]"
             if np.isfinite(r["pilesim_lo"]) and np.isfinite(r["pilesim_hi"])
             else ""
         )
-        value = "—" if not np.isfinite(r["pilesim"]) else f"{_num(r['pilesim'], '{:.4g}')}{interval}"
+        value = "—" if not np.isfinite(r["pilesim"]) else f"{number_cell(r['pilesim'], '{:.4g}')}{interval}"
         lines.append(
-            f"| {r['quantity']} | {_num(r['L'], '{:g}')} | {paper_cell} | {value} | {int(r['samples'])} | "
-            f"{_num(r['z'], '{:+.2f}')} | {r['verdict']} | {r['note']} |"
+            f"| {r['quantity']} | {number_cell(r['L'], '{:g}')} | {paper_cell} | {value} | {int(r['samples'])} | "
+            f"{number_cell(r['z'], '{:+.2f}')} | {r['verdict']} | {r['note']} |"
         )
     counts = table["verdict"].value_counts()
     tail = ["", "Verdicts: " + ", ".join(f"{v} {k}" for k, v in counts.items()) + "."]

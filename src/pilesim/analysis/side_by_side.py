@@ -11,16 +11,14 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-
-def _num(x, fmt="{:.4g}") -> str:
-    return "—" if x is None or not np.isfinite(x) else fmt.format(x)
+from .comparison import number_cell
 
 
 def _cell(value, lo, hi) -> str:
     if not np.isfinite(value):
         return "—"
-    interval = f" [{_num(lo, '{:.3g}')}, {_num(hi, '{:.3g}')}]" if np.isfinite(lo) and np.isfinite(hi) else ""
-    return f"{_num(value)}{interval}"
+    interval = f" [{number_cell(lo)}, {number_cell(hi)}]" if np.isfinite(lo) and np.isfinite(hi) else ""
+    return f"{number_cell(value, '{:.4g}')}{interval}"
 
 
 def _paper_cell(r) -> str:
@@ -28,7 +26,7 @@ def _paper_cell(r) -> str:
         return str(r["paper_reads"])
     if not r.get("paper_error_kind"):
         return ("+" if r["paper"] > 0 else "−") + " (trend)"
-    return f"{_num(r['paper'], '{:.3g}')} ± {_num(r['paper_error'], '{:.3g}')}"
+    return f"{number_cell(r['paper'])} ± {number_cell(r['paper_error'])}"
 
 
 def critical_width_rows(summary: pd.DataFrame) -> pd.DataFrame:
@@ -69,9 +67,9 @@ def side_by_side_markdown(protocols: dict[str, tuple[pd.DataFrame, pd.DataFrame]
     names = list(tables)
     head = "| quantity | L | paper | " + " | ".join(f"{n} [interval] | verdict" for n in names) + " |"
     lines = [head, "|---|---|---|" + "---|---|" * len(names)]
-    keyed = {n: {(r["quantity"], _num(r["L"], "{:g}")): r for _, r in t.iterrows()} for n, t in tables.items()}
+    keyed = {n: {(r["quantity"], number_cell(r["L"], "{:g}")): r for _, r in t.iterrows()} for n, t in tables.items()}
     for _, r in tables[names[0]].iterrows():
-        key = (r["quantity"], _num(r["L"], "{:g}"))
+        key = (r["quantity"], number_cell(r["L"], "{:g}"))
         cells = []
         for n in names:
             other = keyed[n].get(key)
@@ -81,7 +79,7 @@ def side_by_side_markdown(protocols: dict[str, tuple[pd.DataFrame, pd.DataFrame]
                 cells.append(
                     f"{_cell(other['pilesim'], other['pilesim_lo'], other['pilesim_hi'])} | {other['verdict']}"
                 )
-        lines.append(f"| {key[0]} | {key[1] if key[1] != '—' else ''} | {_paper_cell(r)} | " + " | ".join(cells) + " |")
+        lines.append(f"| {key[0]} | {key[1]} | {_paper_cell(r)} | " + " | ".join(cells) + " |")
     counts = []
     for n in names:
         v = tables[n]["verdict"].value_counts()

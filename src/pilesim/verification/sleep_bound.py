@@ -135,7 +135,7 @@ def sleep_bound(
                 for t in range(len(sampler.thresholds)):
                     asleep[(stage, t)] = asleep.get((stage, t), 0.0) + sampler.asleep.get((stage, t), 0.0)
         all_steps = sum(totals.values())
-        for t, (v_max, f_max) in enumerate(itertools.product(speeds, forces)):
+        for t, (v_max, f_max) in enumerate(sampler.thresholds):
             all_asleep = sum(asleep.get((s, t), 0.0) for s in range(len(names)))
             for stage, name in enumerate(names):
                 share = asleep.get((stage, t), 0.0) / totals[stage] if totals[stage] else 0.0
