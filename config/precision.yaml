@@ -1,8 +1,13 @@
-# The paper's precision on w_c(inf): the default study with four times its piles at every size, so
-# that the 95 % interval of w_c(inf) shrinks to about half the default's (goal: a half-width of at
-# most 0.15, against the paper's 5.0 +- 0.1). About four times the default study's time on 2 cores:
+# The paper's precision on w_c(inf): the default study with five times its piles at every size (goal: a
+# 95 % interval of w_c(inf) with a half-width of at most 0.15, against the paper's 5.0 +- 0.1).
+# Why five, fixed before the run: with four times the piles (commit a0c6f38) the interval's half-width
+# was 0.154 (0.159 below, 0.148 above); an interval narrows as 1/sqrt(piles), so 4.5x predicts 0.150
+# below (not clear of the goal) and 5x 0.142 below, 0.132 above: the smallest half-step multiple whose
+# prediction clears it on both sides. The run's result is reported as it falls; the piles are not
+# changed after it. About five times the default study's time on 2 cores:
 #     snakemake --cores 2 --configfile config/precision.yaml
 # Everything not written here is the default study's (config/config.yaml) or the package default.
-piles: {25: 192, 50: 128, 75: 96, 100: 64, 125: 32}
+# Per-pile seeds: the first 192/128/96/64/32 piles are those of the four-times run.
+piles: {25: 240, 50: 160, 75: 120, 100: 80, 125: 40}
 # two chunks per size, so that both cores share each size's depositions and discharges
-chunk_size: {25: 96, 50: 64, 75: 48, 100: 32, 125: 16}
+chunk_size: {25: 120, 50: 80, 75: 60, 100: 40, 125: 20}
