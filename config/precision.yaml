@@ -1,10 +1,10 @@
 # The paper's precision on w_c(inf): the default study with five times its piles at every size (goal: a
 # 95 % interval of w_c(inf) with a half-width of at most 0.15, against the paper's 5.0 +- 0.1).
 # Why five, fixed before the run: with four times the piles (commit a0c6f38) the interval's half-width
-# was 0.154 (0.159 below, 0.148 above); an interval narrows as 1/sqrt(piles), so 4.5x predicts 0.150
+# was 0.153 (0.159 below, 0.148 above); if an interval narrows as 1/sqrt(piles), 4.5x predicts 0.150
 # below (not clear of the goal) and 5x 0.142 below, 0.132 above: the smallest half-step multiple whose
-# prediction clears it on both sides. The run's result is reported as it falls; the piles are not
-# changed after it. About five times the default study's time on 2 cores:
+# prediction clears it on both sides. The result is reported as it fell, and the piles are not changed
+# after it (docs/reproduction.md, "The paper's precision"). About five times the default's time:
 #     snakemake --cores 2 --configfile config/precision.yaml
 # Everything not written here is the default study's (config/config.yaml) or the package default.
 # Per-pile seeds: the first 192/128/96/64/32 piles are those of the four-times run.
