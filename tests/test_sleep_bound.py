@@ -60,3 +60,9 @@ def test_the_bound_is_the_grain_steps_over_those_left_awake():
     # a looser speed threshold never finds fewer still grain-steps
     loose, strict = (t[t["speed"] == s]["still_grain_steps"].sum() for s in (1e-2, 1e-4))
     assert loose >= strict
+
+
+@pytest.mark.parametrize("piles", [(0,), (1, 1)])
+def test_a_length_without_a_pile_is_refused_before_any_deposition(piles):
+    with pytest.raises(ValueError, match="one pile count of at least 1 per L"):
+        sleep_bound(lengths=(3.0,), piles=piles)

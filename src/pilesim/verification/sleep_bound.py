@@ -119,6 +119,8 @@ def sleep_bound(
     stage's bound on the speed-up, and the whole deposition's (both stages) on the same row."""
     params = Params.from_dict(params) if isinstance(params, dict) else (params or Params())
     protocol = DepositionProtocol.from_dict(protocol) if isinstance(protocol, dict) else protocol
+    if len(piles) != len(lengths) or any(int(count) < 1 for count in piles):
+        raise ValueError(f"sleep_bound needs one pile count of at least 1 per L, got piles={piles!r} for L={lengths!r}")
     rows = []
     for length, count in zip(lengths, piles):
         totals, asleep, names, walls, grains = {}, {}, None, [], []
