@@ -237,6 +237,10 @@ properties:
         items: {type: integer, minimum: 0}
         minItems: 2
         uniqueItems: true
+      batches:
+        description: "the disjoint batches of consecutive piles the study's own bank splits into at every L: each batch's w_c against the whole bank's bootstrap error and its own (`results/verification/critical_width_batches*.csv`; docs/reproduction.md, \"The precision run's own error\")"
+        type: integer
+        minimum: 2
       sleep_bound_lengths:
         description: "L of the study of what sleeping grains could save in the deposition (`results/verification/sleep_bound.csv`): the share of the rain's and the relaxation's grain-steps on grains that are still"
         type: array

@@ -32,6 +32,7 @@ verification:
   scatter_lengths: [15]
   scatter_piles: [4]
   scatter_seeds: [3, 4]
+  batches: 2
   sleep_bound_lengths: [10, 15]
   sleep_bound_piles: [1, 1]
   refine_lengths: [15]

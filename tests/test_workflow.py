@@ -249,6 +249,11 @@ def test_verification_target_writes_its_tables_and_figures(project):
     assert list(scatter["banks"]) == [2] and list(scatter["L"]) == [15.0]
     # (their chi^2 needs two banks with a w_c, which four piles at L = 15 need not give)
     assert list(scatter["error_scale"]) == [1.4] and "chi2_per_dof_widened" in scatter
+    # batch means of the study's own bank: two batches of two piles at each L, and the pooled row
+    batches = pd.read_csv(out / "critical_width_batches.csv")
+    assert list(batches["L"]) == [10.0, 10.0, 15.0, 15.0] and list(batches["first_pile"]) == [0, 2, 0, 2]
+    pooled = pd.read_csv(out / "critical_width_batches_summary.csv").iloc[-1]
+    assert pd.isna(pooled["L"]) and pooled["batches"] == 4 and "error_scale" in pooled
     stop = pd.read_csv(out / "stop_rule.csv")
     assert len(stop) == 12 and set(stop["w"]) == {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}
     assert set(zip(stop["rule"], stop["threshold"])) == {("near_centre", 3.0), ("creep", 0.001)}

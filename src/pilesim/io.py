@@ -197,6 +197,14 @@ def read_tables(paths: Iterable[PathLike]) -> pd.DataFrame:
     return pd.concat([read_table(p) for p in paths], ignore_index=True)
 
 
+def read_csv_tables(paths: Iterable[PathLike], text_column: str) -> pd.DataFrame:
+    """The CSV tables at ``paths`` (a study's per-L tables), one after the other; ``text_column``'s empty
+    strings, which CSV reads back as NaN, are empty strings again."""
+    table = pd.concat([pd.read_csv(p, keep_default_na=True) for p in paths], ignore_index=True)
+    table[text_column] = table[text_column].fillna("").astype(str)
+    return table
+
+
 # ---------------------------------------------------------------------- the bank format
 def _bank_row(pile: Pile) -> dict[str, Any]:
     a = pile.arrays()

@@ -17,6 +17,7 @@ include: "verification/rain_stop.smk"
 include: "verification/figures.smk"
 include: "verification/pile_count.smk"
 include: "verification/critical_width_scatter.smk"
+include: "verification/critical_width_batches.smk"
 include: "verification/refinement.smk"
 include: "verification/sleep_bound.smk"
 
@@ -34,6 +35,7 @@ rule verification:
         rules.verification_dt_observables.output,
         rules.verification_rain_stop.output,
         rules.verification_critical_width_scatter.output,
+        rules.verification_critical_width_batches.output,
         rules.verification_sleep_bound.output,
         expand(
             "results/verification/dt_{stage}_verdict.csv",

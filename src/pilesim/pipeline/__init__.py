@@ -12,6 +12,7 @@ from .movies import movie
 from .report import config_used
 from .statistics import cdf, critical_width, heights, peaks, regimes, summary, widening_note
 from .verification import (
+    verification_critical_width_batches,
     verification_critical_width_scatter,
     verification_critical_width_scatter_bank,
     verification_critical_width_vs_piles,
@@ -65,6 +66,7 @@ __all__ = [
     "fig5",
     "verification_work_precision",
     "verification_critical_width_scatter_bank",
+    "verification_critical_width_batches",
     "verification_critical_width_scatter",
     "verification_statistical_accuracy",
     "verification_critical_width_vs_piles",

@@ -9,14 +9,7 @@ from pathlib import Path
 import pandas as pd
 
 from ..config import make_deposition, make_discharge, make_params
-from ..io import (
-    fixture_path,
-    read_pile,
-    read_tables,
-    write_csv,
-    write_table,
-    write_text,
-)
+from ..io import fixture_path, read_csv_tables, read_pile, read_table, read_tables, write_csv, write_table, write_text
 
 log = logging.getLogger("pilesim")
 
@@ -89,6 +82,25 @@ def verification_critical_width_scatter(
     _verification_table("critical_width_scatter", table, out)
     summary = scatter_summary(table, statistics["w_c_error_scale"])
     _verification_table("critical_width_scatter_summary", summary, summary_out)
+
+
+def verification_critical_width_batches(
+    discharges: Sequence[str],
+    peaks: str,
+    batches: int,
+    replicates: int,
+    seed: int,
+    statistics: dict,
+    out: str,
+    summary_out: str,
+) -> None:
+    """The study's bank in ``batches`` disjoint batches of consecutive piles per L: each batch's w_c, their
+    scatter against the whole bank's bootstrap error and their own (:mod:`..verification.critical_width_batches`)."""
+    from ..verification.critical_width_batches import batch_study
+
+    table, summary = batch_study(read_tables(discharges), read_table(peaks), batches, replicates, seed, statistics)
+    _verification_table("critical_width_batches", table, out)
+    _verification_table("critical_width_batches_summary", summary, summary_out)
 
 
 def verification_statistical_accuracy(settings: dict, seed: int, out: str) -> None:
@@ -206,19 +218,11 @@ def verification_dt_defaults_length(
     _verification_table(f"dt_defaults L={length:g}", table, out)
 
 
-def _gathered(tables: Sequence[str], text_column: str) -> pd.DataFrame:
-    """The per-L tables of a study, one after the other; ``text_column``'s empty strings, which CSV
-    reads back as NaN, are empty strings again."""
-    table = pd.concat([pd.read_csv(t, keep_default_na=True) for t in tables], ignore_index=True)
-    table[text_column] = table[text_column].fillna("").astype(str)
-    return table
-
-
 def verification_dt_defaults(tables: Sequence[str], out: str, verdict_out: str) -> None:
     """The defaults study of every L: the whole table and its verdict (reference, defaults)."""
     from ..verification.compare import verdict
 
-    table = _gathered(tables, "unstable")
+    table = read_csv_tables(tables, "unstable")
     write_csv(table, out)
     _verification_table(Path(verdict_out).stem, verdict(table, by="setting"), verdict_out)
 
@@ -231,7 +235,7 @@ def verification_dt_observables(
     from ..plots import verification as vp
     from ..verification.compare import verdict
 
-    table = _gathered(tables, "unstable")
+    table = read_csv_tables(tables, "unstable")
     write_csv(table, out)
     _verification_table(Path(verdict_out).stem, verdict(table, cpu), verdict_out)
     vp.dt_observables(table, figure_outputs, cpu)
@@ -253,11 +257,7 @@ def verification_dt_stage_length(
     """One stage's own time step at one L: "discharge" (one bank, its discharges at every step) or
     "relaxation" (one rain, relaxed at every step) or "rain" (independent rains, each relaxed at its
     default); the banks of the last two are discharged at every width, at the discharges' default step."""
-    from ..verification.time_step import (
-        discharge_dt_observables,
-        rain_dt_observables,
-        relaxation_dt_observables,
-    )
+    from ..verification.time_step import discharge_dt_observables, rain_dt_observables, relaxation_dt_observables
 
     lengths = {float(length): int(piles)}
     if stage == "discharge":
@@ -330,7 +330,7 @@ def verification_rain_stop(tables: Sequence[str], out: str, summary_out: str, fi
     from ..plots import verification as vp
     from ..verification.rain_stop import rain_stop_summary
 
-    table = _gathered(tables, "unstable")
+    table = read_csv_tables(tables, "unstable")
     write_csv(table, out)
     _verification_table(Path(summary_out).stem, rain_stop_summary(table), summary_out)
     vp.dt_observables(table, figures, "cpu_s_per_pile", by="stationary_window", reference="longest window")
@@ -366,7 +366,7 @@ def verification_refinement_length(
 def verification_refinement(tables: Sequence[str], out_csv: str, out_md: str) -> None:
     from ..verification.refinement import refinement_markdown
 
-    table = _gathered(tables, "flag")
+    table = read_csv_tables(tables, "flag")
     write_csv(table, out_csv)
     write_text(refinement_markdown(table), out_md)
 

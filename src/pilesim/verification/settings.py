@@ -26,7 +26,9 @@ class VerificationSettings:
     length and width grids of the study of what a refined grid buys (each grid as the
     configuration's ``widths``); ``scatter_*``: the lengths, piles per bank at each and seeds (one bank per
     seed and length) of the study of w_c's bootstrap error against the scatter of independent banks
-    (the default study's pile counts at L = 25 and 50); ``sleep_bound_*``: the lengths, piles per
+    (the default study's pile counts at L = 25 and 50); ``batches``: the disjoint batches of consecutive
+    piles the study's own bank splits into at every L, whose w_c measure its own error (batch means);
+    ``sleep_bound_*``: the lengths, piles per
     length, speed and force thresholds, samples at rest before a grain may sleep and steps between
     samples of the study of what sleeping grains could save in the deposition."""
 
@@ -75,6 +77,7 @@ class VerificationSettings:
     scatter_lengths: tuple[float, ...] = (25.0, 50.0, 75.0)
     scatter_piles: tuple[int, ...] = (48, 32, 24)
     scatter_seeds: tuple[int, ...] = tuple(range(11, 27))
+    batches: int = 5
     sleep_bound_lengths: tuple[float, ...] = (25.0, 50.0, 75.0, 100.0, 125.0)
     sleep_bound_piles: tuple[int, ...] = (2, 2, 1, 1, 1)
     sleep_bound_speeds: tuple[float, ...] = (1e-2, 1e-3, 1e-4)

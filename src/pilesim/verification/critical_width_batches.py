@@ -1,0 +1,150 @@
+"""Is a study's own w_c error the one its bootstrap claims? Batch means of its own bank.
+
+Per-pile seeds make a bank's piles independent, so a bank splits into disjoint batches of consecutive
+piles, each an independent bank of its own (with five batches of the five-times study, each holds the
+default study's pile count, batch 0 the default study's own piles). Each batch's w_c(L) is fitted as
+the statistics stage fits the whole bank: the same widths, model, window, weights, replicates and seed,
+its bootstrap unwidened.
+
+Two questions, per L and pooled over L (docs/reproduction.md, "The precision run's own error"):
+
+* the whole bank's error: b batches of 1/b of its piles scatter with variance b se² if the whole
+  bank's bootstrap error se is right; chi^2 = sum((w_b - mean)^2) / (b se^2) on b - 1 degrees of
+  freedom, and r = sqrt(chi^2/dof) is how much wider its error is. The widening this gives the whole
+  bank, ``max(1, r t/z)`` (:func:`widening`), carries the uncertainty of a scale read from few
+  degrees of freedom and never narrows the bootstrap;
+* the batches' own: their scatter against their own bootstrap errors, the scatter study's question
+  (:mod:`.critical_width_scatter`) at the batches' pile count.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from ..analysis import fits, statistics
+
+
+def batch_piles(pile_ids, batches: int) -> list[np.ndarray]:
+    """The piles of each batch: the sorted ids split into ``batches`` runs of consecutive piles whose
+    sizes differ by at most one (the first ones the larger)."""
+    if int(batches) < 2:
+        raise ValueError(f"batch means need at least 2 batches, got {batches!r}")
+    return np.array_split(np.sort(np.unique(np.asarray(pile_ids))), int(batches))
+
+
+def batch_critical_widths(
+    discharges: pd.DataFrame,
+    batches: int,
+    replicates: int,
+    seed: int,
+    model: str = fits.PEAK_MODEL,
+    window: float | None = fits.PEAK_WINDOW,
+    weights: str | None = None,
+    confidence: float = 0.95,
+) -> pd.DataFrame:
+    """One row per (L, batch): its piles (count, first and last id), its w_c with its bootstrap's own
+    error and interval (NaN where the fit is no w_c, with the reason in ``flag``)."""
+    rows = []
+    for length in sorted(discharges["L"].unique()):
+        d = discharges[discharges["L"] == length]
+        for b, ids in enumerate(batch_piles(d["pile_id"], batches)):
+            row = {"L": float(length), "batch": b, "piles": int(ids.size), "first_pile": -1, "last_pile": -1}
+            row.update({"w_c": np.nan, "se": np.nan, "lo": np.nan, "hi": np.nan})
+            if ids.size:
+                row.update({"first_pile": int(ids[0]), "last_pile": int(ids[-1])})
+            if ids.size < 2:
+                rows.append({**row, "flag": "fewer than 2 piles"})
+                continue
+            _, _, c = statistics.critical_width_of(
+                d[d["pile_id"].isin(ids)], float(length), replicates, seed, model, window, 1.0, weights, confidence
+            )
+            if c.ok:
+                row.update({"w_c": c.fit.centre, "se": c.se, "lo": c.lo, "hi": c.hi})
+            rows.append({**row, "flag": c.flag})
+    return pd.DataFrame(rows)
+
+
+def batch_summary(batches: pd.DataFrame, peaks: pd.DataFrame, confidence: float = 0.95) -> pd.DataFrame:
+    """Per L: the batches with a w_c, their mean and standard deviation, the whole bank's w_c and
+    bootstrap error (``peaks``: the statistics stage's table, ``w_c_bootstrap_se`` before any widening),
+    the batch-means error sd/sqrt(b) and chi^2 of the batches against the whole bank's error, and
+    chi^2 against their own errors, each with its ratio sqrt(chi^2/dof) and p; ``error_scale``, the
+    widening the whole bank's ratio gives (:func:`widening`). A last row (L NaN) pools all over L: its
+    ``error_scale`` is the one of docs/reproduction.md's rule."""
+    from scipy.stats import chi2
+
+    whole = peaks.set_index("L")
+    rows = []
+    for length, g in batches.groupby("L"):
+        good = g[np.isfinite(g["w_c"]) & (g["se"] > 0)]
+        n, wc, se = len(good), good["w_c"].to_numpy(float), good["se"].to_numpy(float)
+        located = float(length) in whole.index and bool(whole.loc[float(length), "ok"])
+        se_whole = float(whole.loc[float(length), "w_c_bootstrap_se"]) if located else np.nan
+        dof = n - 1 if n > 1 and located else 0
+        dev = (wc - wc.mean()) ** 2 if n else np.zeros(0)
+        rows.append(
+            {
+                "L": float(length),
+                "batches": len(g),
+                "batches_with_w_c": n,
+                "piles_per_batch": int(g["piles"].min()),
+                "mean_w_c": float(wc.mean()) if n else np.nan,
+                "sd_w_c": float(np.std(wc, ddof=1)) if n > 1 else np.nan,
+                "whole_w_c": float(whole.loc[float(length), "w_c"]) if located else np.nan,
+                "whole_bootstrap_se": se_whole,
+                "batch_means_se": float(np.std(wc, ddof=1) / math.sqrt(n)) if n > 1 else np.nan,
+                "dof": dof,
+                "chi2_whole": float(dev.sum() / (len(g) * se_whole**2)) if dof else np.nan,
+                "chi2_own": float(np.sum(dev / se**2)) if n > 1 else np.nan,
+            }
+        )
+    table = pd.DataFrame(rows)
+    # a batch's own chi^2 needs no whole-bank w_c: its degrees of freedom are those of its fits
+    own_dof = (table["batches_with_w_c"] - 1).clip(lower=0)
+    pooled = {"L": np.nan, "batches": int(table["batches"].sum()), "dof": int(table["dof"].sum())}
+    pooled["chi2_whole"] = float(table["chi2_whole"].sum()) if pooled["dof"] else np.nan
+    pooled["chi2_own"] = float(table["chi2_own"].sum()) if own_dof.sum() else np.nan
+    table = pd.concat([table, pd.DataFrame([pooled])], ignore_index=True)
+    own_dof = pd.concat([own_dof, pd.Series([own_dof.sum()])], ignore_index=True)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        table["ratio_whole"] = np.sqrt(table["chi2_whole"] / table["dof"].where(table["dof"] > 0))
+        table["p_whole"] = chi2.sf(table["chi2_whole"], table["dof"].where(table["dof"] > 0))
+        table["ratio_own"] = np.sqrt(table["chi2_own"] / own_dof.where(own_dof > 0))
+        table["p_own"] = chi2.sf(table["chi2_own"], own_dof.where(own_dof > 0))
+    table["error_scale"] = widening(table["ratio_whole"], table["dof"], confidence)
+    return table
+
+
+def batch_study(
+    discharges: pd.DataFrame, peaks: pd.DataFrame, batches: int, replicates: int, seed: int, statistics: dict
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Both tables of the study, from a study's discharges and its statistics stage's ``peaks`` table, with
+    the estimator of the configuration's ``statistics`` (peak, peak_window, peak_weights, confidence)."""
+    s = statistics
+    table = batch_critical_widths(
+        discharges,
+        int(batches),
+        int(replicates),
+        int(seed),
+        s["peak"],
+        s["peak_window"],
+        s["peak_weights"],
+        s["confidence"],
+    )
+    return table, batch_summary(table, peaks, s["confidence"])
+
+
+def widening(ratio, dof, confidence: float = 0.95):
+    """The widening a measured ratio gives an error: max(1, ratio t(dof) / z), t and z the two-sided
+    quantiles at ``confidence`` (so that a scale read from few degrees of freedom carries its own
+    uncertainty, and a bootstrap is never narrowed); NaN without a degree of freedom."""
+    from scipy.stats import norm, t
+
+    ratio, dof = np.asarray(ratio, float), np.asarray(dof, float)
+    q = 0.5 * (1.0 + confidence)
+    with np.errstate(invalid="ignore"):
+        scale = np.maximum(1.0, ratio * t.ppf(q, np.where(dof > 0, dof, np.nan)) / norm.ppf(q))
+    return np.where((dof > 0) & np.isfinite(ratio), scale, np.nan)
