@@ -11,3 +11,10 @@
 piles: {25: 240, 50: 160, 75: 120, 100: 80, 125: 40}
 # two chunks per size, so that both cores share each size's depositions and discharges
 chunk_size: {25: 120, 50: 80, 75: 60, 100: 40, 125: 20}
+# The widening of every w_c(L) interval, measured on this study's own bank by the rule fixed in
+# docs/reproduction.md ("The precision run's own error") before it was measured (commit ec74a7a): the
+# bank split into five batches per L, their w_c's scatter in the whole bank's bootstrap error pooled
+# over the five L, r = 1.439 on 20 degrees of freedom, s = max(1, r t/z) = 1.531
+# (results/verification/critical_width_batches_summary.csv of this study). It replaces the default's
+# 1.4 / 2.1, measured by independent banks at the default's piles.
+statistics: {w_c_error_scale: 1.531}
