@@ -136,7 +136,8 @@ properties:
         description: >-
           every w_c(L) interval widened about its estimate by this factor over the pile bootstrap's
           (1 = the bootstrap as it is): one number, or one per L (an L not listed takes the nearest
-          listed L's); measured by the verification study critical_width_scatter
+          listed L's); measured by the verification study critical_width_scatter (independent banks), or on
+          a study's own bank by critical_width_batches
         oneOf:
           - {type: number, minimum: 1, maximum: 10}
           - type: object
