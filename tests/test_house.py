@@ -108,7 +108,7 @@ def test_the_private_name_check_can_fail(tmp_path):
 
 def test_each_rule_file_calls_the_adapters_of_its_own_module():
     """workflow/rules/<stage>.smk (or workflow/rules/<stage>/<study>.smk) runs scripts that call
-    pilesim.pipeline.<stage> only."""
+    pilesim.pipeline.<stage> (or a module of that package) only."""
     import re
 
     from pilesim import pipeline
@@ -121,7 +121,8 @@ def test_each_rule_file_calls_the_adapters_of_its_own_module():
             seen += 1
             for name in re.findall(r"pipeline\.(\w+)\(", (REPO / "workflow" / "scripts" / f"{script}.py").read_text()):
                 module = getattr(pipeline, name).__module__
-                if name != "logged" and module != f"pilesim.pipeline.{stage}":
+                own = module == f"pilesim.pipeline.{stage}" or module.startswith(f"pilesim.pipeline.{stage}.")
+                if name != "logged" and not own:
                     wrong.append(f"{smk.name} -> {script}.py -> {module}.{name}")
     assert wrong == [] and seen == len(list((REPO / "workflow" / "scripts").glob("*.py")))
 

@@ -1,0 +1,56 @@
+"""The verification studies: one function per rule of workflow/rules/verification/<study>.smk, those of
+the time steps and the rain's stop rule in :mod:`.time_step`, the others in :mod:`.studies`."""
+
+from .studies import (
+    verification_critical_width_batches,
+    verification_critical_width_scatter,
+    verification_critical_width_scatter_bank,
+    verification_critical_width_vs_piles,
+    verification_extreme_cases,
+    verification_figures,
+    verification_leaves_out,
+    verification_pile_count,
+    verification_refinement,
+    verification_refinement_length,
+    verification_sleep_bound,
+    verification_stability,
+    verification_statistical_accuracy,
+    verification_stop_rule,
+    verification_work_precision,
+)
+from .time_step import (
+    verification_dt_defaults,
+    verification_dt_defaults_length,
+    verification_dt_observables,
+    verification_dt_observables_length,
+    verification_dt_stage,
+    verification_dt_stage_length,
+    verification_rain_stop,
+    verification_rain_stop_length,
+)
+
+__all__ = [
+    "verification_critical_width_batches",
+    "verification_critical_width_scatter",
+    "verification_critical_width_scatter_bank",
+    "verification_critical_width_vs_piles",
+    "verification_dt_defaults",
+    "verification_dt_defaults_length",
+    "verification_dt_observables",
+    "verification_dt_observables_length",
+    "verification_dt_stage",
+    "verification_dt_stage_length",
+    "verification_extreme_cases",
+    "verification_figures",
+    "verification_leaves_out",
+    "verification_pile_count",
+    "verification_rain_stop",
+    "verification_rain_stop_length",
+    "verification_refinement",
+    "verification_refinement_length",
+    "verification_sleep_bound",
+    "verification_stability",
+    "verification_statistical_accuracy",
+    "verification_stop_rule",
+    "verification_work_precision",
+]
