@@ -108,3 +108,52 @@ def test_each_batch_is_fitted_as_the_statistics_stage_fits_a_bank():
     # a batch of one pile has no sigma_h: not judged, with its reason
     one = batch_critical_widths(d[d["pile_id"] < 3], 3, replicates=20, seed=4)
     assert (one["flag"] == "fewer than 2 piles").all() and one["w_c"].isna().all()
+
+
+def test_w_c_inf_under_each_widening_scales_its_interval_as_the_widening_does():
+    """The extrapolation is a weighted line in 1/L: one widening at every L moves each replicate's
+    intercept that many times as far from the estimate, so its interval about the estimate scales by
+    exactly that factor; the configured row is the statistics stage's own w_c(inf)."""
+    from pilesim.verification.critical_width_batches import extrapolation_by_widening, rewidened
+
+    rng = np.random.default_rng(8)
+    lengths = [25.0, 50.0, 75.0, 100.0]
+    truth = {x: 5.0 - 80.0 / x for x in lengths}
+    se = {25.0: 0.04, 50.0: 0.04, 75.0: 0.05, 100.0: 0.08}
+    written = {25.0: 1.4, 50.0: 1.4, 75.0: 2.1, 100.0: 2.1}  # as the statistics stage wrote them
+    peaks = pd.DataFrame(
+        {
+            "L": lengths,
+            "w_c": [truth[x] + 0.02 * rng.standard_normal() for x in lengths],
+            "w_c_bootstrap_se": [se[x] for x in lengths],
+            "error_scale": [written[x] for x in lengths],
+            "ok": True,
+        }
+    )
+    peaks["w_c_se"] = peaks["w_c_bootstrap_se"] * peaks["error_scale"]
+    centres = pd.concat(
+        [
+            pd.DataFrame(
+                {"L": x, "replicate": np.arange(400), "w_c": wc + written[x] * se[x] * rng.standard_normal(400)}
+            )
+            for x, wc in zip(lengths, peaks["w_c"])
+        ],
+        ignore_index=True,
+    )
+    # undoing the written widening and applying it again gives back the tables as written
+    p, c = rewidened(peaks, centres, written)
+    assert np.allclose(c["w_c"], centres["w_c"]) and np.allclose(p["w_c_se"], peaks["w_c_se"])
+    summary = pd.DataFrame({"L": [*lengths, np.nan], "error_scale": [1.2, 2.5, 1.1, np.nan, 1.5]})
+    table = extrapolation_by_widening(peaks, centres, summary).set_index("widening")
+    direct = statistics.critical_width_at_infinity(peaks, centres)
+    assert table.loc["configured", "w_c_inf"] == pytest.approx(direct["w_c_inf"])
+    assert table.loc["configured", "lo"] == pytest.approx(direct["w_c_inf_lo"])
+    # one factor everywhere: the same estimate, the bootstrap's interval about it times the factor
+    alone, pooled = table.loc["pile bootstrap alone"], table.loc["batch means, pooled"]
+    assert pooled["w_c_inf"] == pytest.approx(alone["w_c_inf"])
+    for side in ("lo", "hi"):
+        assert pooled[side] - pooled["w_c_inf"] == pytest.approx(1.5 * (alone[side] - alone["w_c_inf"]))
+    assert pooled["half_width"] == pytest.approx(1.5 * alone["half_width"])
+    # L = 100 has no widening of its own: that row says so instead of borrowing one
+    assert np.isnan(table.loc["batch means, each L its own", "w_c_inf"])
+    assert "100: nan" in table.loc["batch means, each L its own", "scales"]

@@ -254,6 +254,13 @@ def test_verification_target_writes_its_tables_and_figures(project):
     assert list(batches["L"]) == [10.0, 10.0, 15.0, 15.0] and list(batches["first_pile"]) == [0, 2, 0, 2]
     pooled = pd.read_csv(out / "critical_width_batches_summary.csv").iloc[-1]
     assert pd.isna(pooled["L"]) and pooled["batches"] == 4 and "error_scale" in pooled
+    widenings = pd.read_csv(out / "critical_width_batches_extrapolation.csv")
+    assert list(widenings["widening"]) == [
+        "configured",
+        "pile bootstrap alone",
+        "batch means, pooled",
+        "batch means, each L its own",
+    ]
     stop = pd.read_csv(out / "stop_rule.csv")
     assert len(stop) == 12 and set(stop["w"]) == {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}
     assert set(zip(stop["rule"], stop["threshold"])) == {("near_centre", 3.0), ("creep", 0.001)}

@@ -6,10 +6,12 @@ with pipeline.logged(snakemake.log[0]):
     pipeline.verification_critical_width_batches(
         discharges=list(i.discharges),
         peaks=i.peaks,
+        centres=i.centres,
         batches=p.batches,
         replicates=p.replicates,
         seed=p.seed,
         statistics=p.statistics,
         out=o.table,
         summary_out=o.summary,
+        extrapolation_out=o.extrapolation,
     )

@@ -119,22 +119,63 @@ def batch_summary(batches: pd.DataFrame, peaks: pd.DataFrame, confidence: float 
 
 
 def batch_study(
-    discharges: pd.DataFrame, peaks: pd.DataFrame, batches: int, replicates: int, seed: int, statistics: dict
-) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Both tables of the study, from a study's discharges and its statistics stage's ``peaks`` table, with
-    the estimator of the configuration's ``statistics`` (peak, peak_window, peak_weights, confidence)."""
+    discharges: pd.DataFrame,
+    peaks: pd.DataFrame,
+    centres: pd.DataFrame,
+    batches: int,
+    replicates: int,
+    seed: int,
+    statistics: dict,
+) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """The study's three tables (the batches, their summary, w_c(inf) under each widening) from a study's
+    discharges and its statistics stage's ``peaks`` and w_c(L) replicates (``centres``), with the
+    estimator of the configuration's ``statistics`` (peak, peak_window, peak_weights, confidence)."""
     s = statistics
-    table = batch_critical_widths(
-        discharges,
-        int(batches),
-        int(replicates),
-        int(seed),
-        s["peak"],
-        s["peak_window"],
-        s["peak_weights"],
-        s["confidence"],
-    )
-    return table, batch_summary(table, peaks, s["confidence"])
+    estimator = (s["peak"], s["peak_window"], s["peak_weights"], s["confidence"])
+    table = batch_critical_widths(discharges, int(batches), int(replicates), int(seed), *estimator)
+    summary = batch_summary(table, peaks, s["confidence"])
+    return table, summary, extrapolation_by_widening(peaks, centres, summary, s["confidence"])
+
+
+def rewidened(peaks: pd.DataFrame, centres: pd.DataFrame, scales: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The statistics stage's peak table and w_c(L) replicates with each L's widening ``scales[L]`` in
+    place of the one they were written with (``peaks.error_scale``): the replicates moved about each
+    estimate, the errors scaled from the bootstrap's own."""
+    peaks, centres = peaks.copy(), centres.copy()
+    for length, row in peaks.set_index("L").iterrows():
+        at, wc = centres["L"] == length, float(row["w_c"])
+        raw = wc + (centres.loc[at, "w_c"] - wc) / float(row["error_scale"])
+        centres.loc[at, "w_c"] = wc + float(scales[length]) * (raw - wc)
+        peaks.loc[peaks["L"] == length, "w_c_se"] = float(row["w_c_bootstrap_se"]) * float(scales[length])
+    return peaks, centres
+
+
+def extrapolation_by_widening(
+    peaks: pd.DataFrame, centres: pd.DataFrame, summary: pd.DataFrame, confidence: float = 0.95
+) -> pd.DataFrame:
+    """w_c(inf) with its interval under each widening of the w_c(L): as the statistics stage widened
+    them (``configured``), the pile bootstrap alone, the batch means pooled over L (the rule of
+    docs/reproduction.md) and each L its own batch-means widening; NaN where a widening is not measured."""
+    configured = peaks.set_index("L")["error_scale"].astype(float).to_dict()
+    own = summary.dropna(subset=["L"]).set_index("L")["error_scale"].to_dict()
+    pooled = float(summary.iloc[-1]["error_scale"])
+    widenings = {
+        "configured": configured,
+        "pile bootstrap alone": dict.fromkeys(configured, 1.0),
+        "batch means, pooled": dict.fromkeys(configured, pooled),
+        "batch means, each L its own": {length: own.get(length, np.nan) for length in configured},
+    }
+    located = peaks[peaks["ok"].astype(bool)]
+    rows = []
+    for name, scales in widenings.items():
+        row = {"widening": name, "scales": ", ".join(f"{k:g}: {v:.3f}" for k, v in scales.items())}
+        if all(np.isfinite(scales[length]) for length in located["L"]):
+            r = statistics.critical_width_at_infinity(*rewidened(peaks, centres, scales), confidence)
+            if r["ok"]:
+                lo, hi = r["w_c_inf_lo"], r["w_c_inf_hi"]
+                row |= {"w_c_inf": r["w_c_inf"], "lo": lo, "hi": hi, "half_width": 0.5 * (hi - lo)}
+        rows.append(row)
+    return pd.DataFrame(rows, columns=["widening", "scales", "w_c_inf", "lo", "hi", "half_width"])
 
 
 def widening(ratio, dof, confidence: float = 0.95):

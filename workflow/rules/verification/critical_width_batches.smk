@@ -5,12 +5,17 @@ rule verification_critical_width_batches:
     input:
         discharges=expand("results/L{L}/discharges.parquet", L=LENGTHS),
         peaks="results/statistics/peaks.parquet",
+        centres="results/statistics/critical_width_bootstrap.parquet",
     output:
         table=report(
             "results/verification/critical_width_batches.csv", category="Verification"
         ),
         summary=report(
             "results/verification/critical_width_batches_summary.csv",
+            category="Verification",
+        ),
+        extrapolation=report(
+            "results/verification/critical_width_batches_extrapolation.csv",
             category="Verification",
         ),
     log:

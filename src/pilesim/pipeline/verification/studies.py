@@ -87,20 +87,25 @@ def verification_critical_width_scatter(
 def verification_critical_width_batches(
     discharges: Sequence[str],
     peaks: str,
+    centres: str,
     batches: int,
     replicates: int,
     seed: int,
     statistics: dict,
     out: str,
     summary_out: str,
+    extrapolation_out: str,
 ) -> None:
     """The study's bank in ``batches`` disjoint batches of consecutive piles per L: each batch's w_c, their
-    scatter against the whole bank's bootstrap error and their own (:mod:`..verification.critical_width_batches`)."""
+    scatter against the whole bank's bootstrap error and their own, and w_c(inf) under each widening
+    (:mod:`pilesim.verification.critical_width_batches`; ``centres``: the statistics stage's w_c(L) replicates)."""
     from ...verification.critical_width_batches import batch_study
 
-    table, summary = batch_study(read_tables(discharges), read_table(peaks), batches, replicates, seed, statistics)
-    verification_table("critical_width_batches", table, out)
-    verification_table("critical_width_batches_summary", summary, summary_out)
+    tables = batch_study(
+        read_tables(discharges), read_table(peaks), read_table(centres), batches, replicates, seed, statistics
+    )
+    for name, table, out_path in zip(("", "_summary", "_extrapolation"), tables, (out, summary_out, extrapolation_out)):
+        verification_table(f"critical_width_batches{name}", table, out_path)
 
 
 def verification_statistical_accuracy(settings: dict, seed: int, out: str) -> None:
