@@ -55,6 +55,7 @@ def test_the_summary_by_hand():
     assert at75["chi2_own"] == pytest.approx(0.05 / 0.01) and np.isnan(at75["error_scale"])
     # pooled over L: L = 75 adds nothing against the whole bank, its 3 degrees of freedom to the own
     assert np.isnan(pooled["L"]) and pooled["dof"] == 4 and pooled["ratio_whole"] == pytest.approx(np.sqrt(2.0))
+    assert pooled["batches"] == 10 and pooled["batches_with_w_c"] == 9
     assert pooled["ratio_own"] == pytest.approx(np.sqrt(15.0 / 7.0))
 
 

@@ -105,6 +105,7 @@ def batch_summary(batches: pd.DataFrame, peaks: pd.DataFrame, confidence: float 
     # a batch's own chi^2 needs no whole-bank w_c: its degrees of freedom are those of its fits
     own_dof = (table["batches_with_w_c"] - 1).clip(lower=0)
     pooled = {"L": np.nan, "batches": int(table["batches"].sum()), "dof": int(table["dof"].sum())}
+    pooled["batches_with_w_c"] = int(table["batches_with_w_c"].sum())
     pooled["chi2_whole"] = float(table["chi2_whole"].sum()) if pooled["dof"] else np.nan
     pooled["chi2_own"] = float(table["chi2_own"].sum()) if own_dof.sum() else np.nan
     table = pd.concat([table, pd.DataFrame([pooled])], ignore_index=True)
