@@ -25,6 +25,7 @@ import numpy as np
 import pandas as pd
 
 from ..analysis import fits, statistics
+from .critical_width_scatter import scatter_in_own_errors
 
 
 def batch_piles(pile_ids, batches: int) -> list[np.ndarray]:
@@ -74,49 +75,52 @@ def batch_summary(batches: pd.DataFrame, peaks: pd.DataFrame, confidence: float 
     chi^2 against their own errors, each with its ratio sqrt(chi^2/dof) and p; ``error_scale``, the
     widening the whole bank's ratio gives (:func:`widening`). A last row (L NaN) pools all over L: its
     ``error_scale`` is the one of docs/reproduction.md's rule."""
-    from scipy.stats import chi2
-
     whole = peaks.set_index("L")
     rows = []
     for length, g in batches.groupby("L"):
-        good = g[np.isfinite(g["w_c"]) & (g["se"] > 0)]
-        n, wc, se = len(good), good["w_c"].to_numpy(float), good["se"].to_numpy(float)
+        wc, _, own = scatter_in_own_errors(g)  # the batches against their own errors: the scatter study's
+        n = wc.size
         located = float(length) in whole.index and bool(whole.loc[float(length), "ok"])
         se_whole = float(whole.loc[float(length), "w_c_bootstrap_se"]) if located else np.nan
         dof = n - 1 if n > 1 and located else 0
-        dev = (wc - wc.mean()) ** 2 if n else np.zeros(0)
-        rows.append(
-            {
-                "L": float(length),
-                "batches": len(g),
-                "batches_with_w_c": n,
-                "piles_per_batch": int(g["piles"].min()),
-                "mean_w_c": float(wc.mean()) if n else np.nan,
-                "sd_w_c": float(np.std(wc, ddof=1)) if n > 1 else np.nan,
-                "whole_w_c": float(whole.loc[float(length), "w_c"]) if located else np.nan,
-                "whole_bootstrap_se": se_whole,
-                "batch_means_se": float(np.std(wc, ddof=1) / math.sqrt(n)) if n > 1 else np.nan,
-                "dof": dof,
-                "chi2_whole": float(dev.sum() / (len(g) * se_whole**2)) if dof else np.nan,
-                "chi2_own": float(np.sum(dev / se**2)) if n > 1 else np.nan,
-            }
-        )
-    table = pd.DataFrame(rows)
-    # a batch's own chi^2 needs no whole-bank w_c: its degrees of freedom are those of its fits
-    own_dof = (table["batches_with_w_c"] - 1).clip(lower=0)
-    pooled = {"L": np.nan, "batches": int(table["batches"].sum()), "dof": int(table["dof"].sum())}
-    pooled["batches_with_w_c"] = int(table["batches_with_w_c"].sum())
-    pooled["chi2_whole"] = float(table["chi2_whole"].sum()) if pooled["dof"] else np.nan
-    pooled["chi2_own"] = float(table["chi2_own"].sum()) if own_dof.sum() else np.nan
-    table = pd.concat([table, pd.DataFrame([pooled])], ignore_index=True)
-    own_dof = pd.concat([own_dof, pd.Series([own_dof.sum()])], ignore_index=True)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        table["ratio_whole"] = np.sqrt(table["chi2_whole"] / table["dof"].where(table["dof"] > 0))
-        table["p_whole"] = chi2.sf(table["chi2_whole"], table["dof"].where(table["dof"] > 0))
-        table["ratio_own"] = np.sqrt(table["chi2_own"] / own_dof.where(own_dof > 0))
-        table["p_own"] = chi2.sf(table["chi2_own"], own_dof.where(own_dof > 0))
+        row = {
+            "L": float(length),
+            "batches": len(g),
+            "batches_with_w_c": n,
+            "piles_per_batch": int(g["piles"].min()),
+            "mean_w_c": float(wc.mean()) if n else np.nan,
+            "sd_w_c": float(np.std(wc, ddof=1)) if n > 1 else np.nan,
+            "whole_w_c": float(whole.loc[float(length), "w_c"]) if located else np.nan,
+            "whole_bootstrap_se": se_whole,
+            "batch_means_se": float(np.std(wc, ddof=1) / math.sqrt(n)) if n > 1 else np.nan,
+            "dof": dof,
+            "chi2_whole": float(np.sum((wc - wc.mean()) ** 2) / (len(g) * se_whole**2)) if dof else np.nan,
+            "chi2_own": own,
+        }
+        rows.append(row | ratios(row, max(n - 1, 0)))
+    # pooled: each chi^2 summed over the L that have its degrees of freedom (a batch's own chi^2 needs
+    # no whole-bank w_c)
+    own_dof = sum(r["batches_with_w_c"] - 1 for r in rows if r["batches_with_w_c"] > 1)
+    pooled = {"L": np.nan, "batches": sum(r["batches"] for r in rows), "dof": sum(r["dof"] for r in rows)}
+    pooled["batches_with_w_c"] = sum(r["batches_with_w_c"] for r in rows)
+    pooled["chi2_whole"] = sum(r["chi2_whole"] for r in rows if r["dof"]) if pooled["dof"] else np.nan
+    pooled["chi2_own"] = sum(r["chi2_own"] for r in rows if r["batches_with_w_c"] > 1) if own_dof else np.nan
+    table = pd.DataFrame([*rows, pooled | ratios(pooled, own_dof)])
     table["error_scale"] = widening(table["ratio_whole"], table["dof"], confidence)
     return table
+
+
+def ratios(row: dict, own_dof: int) -> dict:
+    """A summary row's ratios sqrt(chi^2/dof) and p-values: against the whole bank's error (on the
+    row's ``dof``) and against the batches' own (on ``own_dof``); NaN without a degree of freedom."""
+    from scipy.stats import chi2
+
+    out = {}
+    for name, stat, dof in (("whole", row["chi2_whole"], row["dof"]), ("own", row["chi2_own"], own_dof)):
+        ok = dof > 0 and np.isfinite(stat)
+        out[f"ratio_{name}"] = math.sqrt(stat / dof) if ok else np.nan
+        out[f"p_{name}"] = float(chi2.sf(stat, dof)) if ok else np.nan
+    return out
 
 
 def batch_study(

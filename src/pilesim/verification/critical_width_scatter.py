@@ -86,6 +86,14 @@ def critical_width_of_bank(
     }
 
 
+def scatter_in_own_errors(banks: pd.DataFrame) -> tuple[np.ndarray, np.ndarray, float]:
+    """The w_c and bootstrap errors of those ``banks`` (rows of one L) that have a w_c, and chi^2 of
+    their w_c about their mean in those errors (NaN with fewer than two)."""
+    good = banks[np.isfinite(banks["w_c"]) & (banks["se"] > 0)]
+    wc, se = good["w_c"].to_numpy(float), good["se"].to_numpy(float)
+    return wc, se, float(np.sum(((wc - wc.mean()) / se) ** 2)) if wc.size > 1 else np.nan
+
+
 def scatter_summary(banks: pd.DataFrame, error_scale: float | dict = 1.0) -> pd.DataFrame:
     """Per L: banks, banks with a w_c, the mean and standard deviation of their w_c, the median and
     rms of their bootstrap errors, chi^2/dof of the scatter in those errors with its p-value, the
@@ -96,11 +104,9 @@ def scatter_summary(banks: pd.DataFrame, error_scale: float | dict = 1.0) -> pd.
 
     out = []
     for length, g in banks.groupby("L"):
-        good = g[np.isfinite(g["w_c"]) & (g["se"] > 0)]
-        n = len(good)
-        wc, se = good["w_c"].to_numpy(float), good["se"].to_numpy(float)
+        wc, se, stat = scatter_in_own_errors(g)
+        n = wc.size
         sd = float(np.std(wc, ddof=1)) if n > 1 else np.nan
-        stat = float(np.sum(((wc - wc.mean()) / se) ** 2)) if n > 1 else np.nan
         scale = fits.error_scale_at(error_scale, length)
         widened = stat / scale**2
         out.append(
