@@ -6,7 +6,16 @@ import numpy as np
 import pytest
 
 from pilesim import Params
-from pilesim.deposition import DepositionProtocol, deposit, draw_layer, heap_count, pile_rng
+from pilesim.deposition import (
+    DepositionProtocol,
+    deposit,
+    draw_layer,
+    heap_count,
+    layer_grains,
+    pile_rng,
+    rain,
+)
+from pilesim.params import Floor
 from pilesim.equilibrium import EquilibriumCriteria, equilibrium_figures, is_static
 from pilesim.pile import restore
 from pilesim.simulation import Simulation
@@ -24,6 +33,57 @@ def test_layer_is_half_the_floor_at_random_without_overlap():
     order = np.argsort(x)
     gaps = np.diff(x[order]) - 0.5 * (d[order][1:] + d[order][:-1])
     assert np.all(gaps >= 0)
+
+
+@pytest.mark.parametrize(("length", "grains"), [(24.0, 12), (25.0, 13), (50.0, 25), (75.0, 38), (100.0, 50), (125.0, 63)])
+def test_a_layer_is_the_fewest_grains_that_cover_half_the_floor_at_odd_and_even_length(length, grains):
+    # ceil(L/2) grains of mean diameter 1 cover at least L/2; one grain fewer covers less than half.
+    # Python's round(L/2) gave 12 at L = 25 but 38 at L = 75 and 62 at L = 125 (half to even)
+    assert layer_grains(length) == grains
+    assert grains >= length / 2 > grains - 1
+
+
+# the study's protocol: the calibration's choice of params, the default rain
+STUDY = Params(clip_tensile=True, diameter_min=0.9134, diameter_max=1.0866)
+
+
+@pytest.mark.parametrize("length", [25.0, 50.0, 125.0])
+def test_every_layer_is_released_at_y_equal_to_the_floor_length(length):
+    # the paper: "released from rest, from a height equal to the base length, layer by layer". The
+    # whole rain, every layer recorded (the relaxation cut short: only the rain is under test here).
+    # Up to 0.5.0 the release climbed about d/2 a layer (25 -> 49.1 at L = 25, 125 -> 176.9 at 125),
+    # the spacing rule counting the previous layer, still in flight, as if it were the heap
+    quick = DepositionProtocol(equilibrium=EquilibriumCriteria(max_time=0.01))
+    with pytest.warns(RuntimeWarning, match="no static equilibrium"):
+        pile = deposit(length, 2010, STUDY, quick, pile_id=0)
+    layers = pile.meta["rain_layers"]
+    assert pile.meta["rain_stop"] == "stationary" and len(layers["release_height"]) == pile.meta["layers"] >= 20
+    assert layers["release_height"] == [length] * pile.meta["layers"]
+    # one layer every 1/f from t = 0, each of the rule's grains
+    interval = np.sqrt(2 * STUDY.diameter_max / STUDY.gravity)
+    assert np.allclose(layers["time"], interval * np.arange(pile.meta["layers"]), rtol=0, atol=1e-12)
+    assert layers["grains"] == [layer_grains(length)] * pile.meta["layers"] == [pile.meta["grains_per_layer"]] * len(
+        layers["grains"]
+    )
+
+
+def test_on_a_floor_a_few_grains_long_the_release_rises_with_the_heap_and_never_falls():
+    # L = 3: the heap soon stands higher than L - d_max, and the spacing rule lifts the release to
+    # d_max above its top; it never falls back below the layer before, which is still in flight (a
+    # lower release would put the two layers closer than 1/f spaces them: an overlap of 0.48 at L = 2)
+    pile = deposit(3.0, 4, protocol=DepositionProtocol(min_layers=30, max_layers=30))
+    release = np.array(pile.meta["rain_layers"]["release_height"])
+    assert release[0] == 3.0 and release.max() > 3.0 + 0.5
+    assert np.all(np.diff(release) >= 0)
+
+
+def test_the_rain_ends_with_every_released_grain_landed():
+    # the last layers strike the heap at the rain's own step, not the relaxation's
+    params = Params()
+    sim = Simulation(np.zeros((0, 2)), np.zeros(0), params=params, floor=Floor(20.0), capacity=40)
+    out = rain(sim, pile_rng(3, 20.0, 0), 20.0, 10, params, DepositionProtocol(min_layers=4, max_layers=4))
+    assert out["layers"] == 4 and sim.n > 0
+    assert heap_count(sim) == sim.n  # no grain is left in free fall
 
 
 def test_the_heap_is_every_grain_not_in_exact_free_fall():

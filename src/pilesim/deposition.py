@@ -27,15 +27,16 @@ from .simulation import Simulation
 class DepositionProtocol:
     """The rain and its stop rule.
 
-    ``grains_per_layer`` None: round(L / 2) (half the floor covered);
-    ``layer_interval`` None: 1/f = sqrt(2 d_max / g), one d_max of fall from rest;
-    ``release_height`` None: L (docs/model.md).  A layer is never released less
-    than one d_max above the top of every grain present (only a floor a few
-    grains long ever meets that rule: at the paper's L everything is below L
-    when a layer is released).  Raining stops when the mean heap count of the
-    last ``stationary_window`` layers differs from that of the window before
-    by at most ``stationary_tolerance`` (relative), after at least
-    ``min_layers``; ``max_layers`` caps the rain (None: 4 L layers).
+    ``grains_per_layer`` None: ceil(L / 2), the fewest grains of mean diameter 1 that cover half
+    the floor (:func:`layer_grains`); ``layer_interval`` None: 1/f = sqrt(2 d_max / g), one d_max
+    of fall from rest; ``release_height`` None: L (docs/model.md).  A layer is never released less
+    than one d_max above the top of the heap (every grain not in free fall), nor lower than the layer
+    before it, so that the layers in flight are spaced by 1/f itself: only a floor a few grains long
+    ever meets the rule, and there the release rises with the heap.
+    Raining stops when the mean heap count of the last ``stationary_window`` layers differs from
+    that of the window before by at most ``stationary_tolerance`` (relative), after at least
+    ``min_layers``; ``max_layers`` caps the rain (None: 4 L layers).  The rain's step runs on
+    until every released grain has landed, so that every impact of the rain happens at it.
     ``insert_margin``: a falling grain is inserted when its bottom comes within
     this distance of the heap top; the simulation runs from event to event
     (a release, a grain coming within reach) in slices of at most
@@ -102,6 +103,12 @@ def default_layer_interval(params: Params) -> float:
     return math.sqrt(2.0 * params.diameter_max / params.gravity)
 
 
+def layer_grains(length: float) -> int:
+    """Grains per layer: ceil(L / 2), the fewest grains of mean diameter 1 that cover half the floor
+    (the paper: "cover half of the substrate length"); one rule at odd and even L alike."""
+    return max(1, int(math.ceil(0.5 * float(length) - 1e-9)))
+
+
 def check_index(name: str, value) -> int:
     """A seed or pile id: an integer >= 0 (1.5, True, None and -1 are refused, not rounded)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 0:
@@ -156,7 +163,7 @@ def deposit(
             f"deposit needs gravity > 0 to rain grains onto the floor, got Params.gravity = {params.gravity!r}"
         )
     wall0 = time.perf_counter()
-    per_layer = protocol.grains_per_layer or max(1, int(round(length / 2.0)))
+    per_layer = protocol.grains_per_layer or layer_grains(length)
     sim = Simulation(
         np.zeros((0, 2)),
         np.zeros(0),
@@ -185,6 +192,7 @@ def deposit(
         "params": params.to_dict(),
         "protocol": protocol.to_dict(),
         "layers": rained["layers"],
+        "rain_layers": rained["rain_layers"],
         "grains_per_layer": per_layer,
         "rain_stop": rained["stop_reason"],
         "heap_counts": rained["counts"],
@@ -208,10 +216,11 @@ def deposit(
 
 
 def rain(sim: Simulation, rng, length: float, per_layer: int, params: Params, protocol: DepositionProtocol) -> dict:
-    """The rain on ``sim``: a layer of ``per_layer`` grains every layer interval, each released above
-    everything and inserted when its free fall reaches the heap, until the heap's count is stationary
-    (or ``max_layers``) and every pending grain is in.  Returns the layers, the heap counts, why it
-    stopped and the grain-steps of free fall not simulated."""
+    """The rain on ``sim``: a layer of ``per_layer`` grains every layer interval, released at the
+    release height (never less than d_max above the heap) and inserted when its free fall reaches the
+    heap, until the heap's count is stationary (or ``max_layers``) and every released grain has
+    landed.  Returns the layers, the record of each (``rain_layers``: release time, release height,
+    grains), the heap counts, why it stopped and the grain-steps of free fall not simulated."""
     g = params.gravity
     interval = protocol.layer_interval or default_layer_interval(params)
     height = protocol.release_height or float(length)
@@ -219,6 +228,7 @@ def rain(sim: Simulation, rng, length: float, per_layer: int, params: Params, pr
     pending = _Pending()
     skipped = [0.0]  # grain-steps of free fall not simulated
     counts: list[int] = []
+    record: dict[str, list] = {"time": [], "release_height": [], "grains": []}
     layers = 0
     raining = True
     stop_reason = "max_layers"
@@ -233,8 +243,12 @@ def rain(sim: Simulation, rng, length: float, per_layer: int, params: Params, pr
                 raining = False
                 continue
             x, d = draw_layer(rng, length, per_layer, params.diameter_min, params.diameter_max)
-            release = max(height, _top_of_everything(sim, pending, g) + params.diameter_max)
+            # layers in flight released no lower than the one before are spaced by 1/f; only the heap
+            # can reach up to the release height (on a floor a few grains long)
+            release = max(height, _heap_top(sim) + params.diameter_max, *record["release_height"][-1:])
             pending.add(np.full(x.size, layers * interval), x, d, np.full(x.size, release))
+            for key, value in zip(record, (layers * interval, release, int(x.size))):
+                record[key].append(value)
             layers += 1
             continue
         _insert_due(sim, pending, g, protocol, skipped)
@@ -243,7 +257,22 @@ def rain(sim: Simulation, rng, length: float, per_layer: int, params: Params, pr
             horizon = min(horizon, layers * interval)
         horizon = min(horizon, _next_due(sim, pending, g, protocol))
         sim.run(max(horizon - sim.time, sim.dt))
-    return {"layers": layers, "counts": counts, "stop_reason": stop_reason, "skipped": skipped[0]}
+    _land_everything(sim, height, g, protocol.insert_interval)
+    return {
+        "layers": layers,
+        "rain_layers": record,
+        "counts": counts,
+        "stop_reason": stop_reason,
+        "skipped": skipped[0],
+    }
+
+
+def _land_everything(sim: Simulation, height: float, g: float, interval: float) -> None:
+    """Run the rain's step until no grain is in free fall: the last layers' impacts belong to the rain.
+    A grain in free fall lands or leaves below the floor within the time of a fall from the top."""
+    bound = sim.time + 2.0 * math.sqrt(2.0 * (max(height, _heap_top(sim)) + 10.0) / g) + interval
+    while heap_count(sim) < sim.n and sim.time < bound:
+        sim.run(interval)
 
 
 def _stage_step(sim: Simulation, params: Params, base: float, dt_safety: float | None) -> None:
@@ -290,15 +319,6 @@ def _heap_top(sim: Simulation) -> float:
     """Top of the highest grain that is not in free fall (the floor's top if none)."""
     count, top = sim.landed_figures()
     return top if count else 0.05
-
-
-def _top_of_everything(sim: Simulation, pending: _Pending, g: float) -> float:
-    """Highest grain top, simulated or still pending in free fall."""
-    top = float(np.max(sim.positions[:, 1] + 0.5 * sim.diameters)) if sim.n else 0.05
-    if pending.size:
-        tau = sim.time - pending.t
-        top = max(top, float(np.max(pending.h - 0.5 * g * tau * tau + 0.5 * pending.d)))
-    return top
 
 
 def _reach_times(sim: Simulation, pending: _Pending, g: float, protocol: DepositionProtocol) -> np.ndarray:
