@@ -15,8 +15,8 @@ from pilesim.deposition import (
     pile_rng,
     rain,
 )
-from pilesim.params import Floor
 from pilesim.equilibrium import EquilibriumCriteria, equilibrium_figures, is_static
+from pilesim.params import Floor
 from pilesim.pile import restore
 from pilesim.simulation import Simulation
 
@@ -35,7 +35,9 @@ def test_layer_is_half_the_floor_at_random_without_overlap():
     assert np.all(gaps >= 0)
 
 
-@pytest.mark.parametrize(("length", "grains"), [(24.0, 12), (25.0, 13), (50.0, 25), (75.0, 38), (100.0, 50), (125.0, 63)])
+@pytest.mark.parametrize(
+    ("length", "grains"), [(24.0, 12), (25.0, 13), (50.0, 25), (75.0, 38), (100.0, 50), (125.0, 63)]
+)
 def test_a_layer_is_the_fewest_grains_that_cover_half_the_floor_at_odd_and_even_length(length, grains):
     # ceil(L/2) grains of mean diameter 1 cover at least L/2; one grain fewer covers less than half.
     # Python's round(L/2) gave 12 at L = 25 but 38 at L = 75 and 62 at L = 125 (half to even)
@@ -62,8 +64,10 @@ def test_every_layer_is_released_at_y_equal_to_the_floor_length(length):
     # one layer every 1/f from t = 0, each of the rule's grains
     interval = np.sqrt(2 * STUDY.diameter_max / STUDY.gravity)
     assert np.allclose(layers["time"], interval * np.arange(pile.meta["layers"]), rtol=0, atol=1e-12)
-    assert layers["grains"] == [layer_grains(length)] * pile.meta["layers"] == [pile.meta["grains_per_layer"]] * len(
+    assert (
         layers["grains"]
+        == [layer_grains(length)] * pile.meta["layers"]
+        == [pile.meta["grains_per_layer"]] * len(layers["grains"])
     )
 
 
