@@ -81,6 +81,22 @@ def test_on_a_floor_a_few_grains_long_the_release_rises_with_the_heap_and_never_
     assert np.all(np.diff(release) >= 0)
 
 
+def test_a_rain_faster_than_one_layer_per_fall_clears_the_layer_in_flight():
+    # at twice the rate a layer has fallen only d_max/4 when the next is due: released at y = L the
+    # two would overlap by up to 3/4 of a diameter (a StabilityError at L = 10, seed 7, 0.6.0's
+    # first rule); each release clears the centres of the layer before by d_max
+    params = Params()
+    interval = 0.5 * np.sqrt(2 * params.diameter_max / params.gravity)
+    quick = DepositionProtocol(layer_interval=interval, equilibrium=EquilibriumCriteria(max_time=0.01))
+    with pytest.warns(RuntimeWarning, match="no static equilibrium"):
+        pile = deposit(10.0, 7, params, quick, pile_id=0)
+    layers = pile.meta["rain_layers"]
+    t, r = np.array(layers["time"]), np.array(layers["release_height"])
+    below = r[:-1] - 0.5 * params.gravity * np.diff(t) ** 2  # the layer before's centres at each release
+    assert np.all(r[1:] >= below + params.diameter_max - 1e-9)
+    assert r.max() > 10.0 + 0.5  # at this rate the rule binds
+
+
 def test_the_rain_ends_with_every_released_grain_landed():
     # the last layers strike the heap at the rain's own step, not the relaxation's
     params = Params()

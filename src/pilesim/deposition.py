@@ -217,7 +217,8 @@ def deposit(
 
 def rain(sim: Simulation, rng, length: float, per_layer: int, params: Params, protocol: DepositionProtocol) -> dict:
     """The rain on ``sim``: a layer of ``per_layer`` grains every layer interval, released at the
-    release height (never less than d_max above the heap) and inserted when its free fall reaches the
+    release height (never less than d_max above the heap, nor above the centres of the layer before
+    while it is in flight) and inserted when its free fall reaches the
     heap, until the heap's count is stationary (or ``max_layers``) and every released grain has
     landed.  Returns the layers, the record of each (``rain_layers``: release time, release height,
     grains), the heap counts, why it stopped and the grain-steps of free fall not simulated."""
@@ -246,6 +247,14 @@ def rain(sim: Simulation, rng, length: float, per_layer: int, params: Params, pr
             # layers in flight released no lower than the one before are spaced by 1/f; only the heap
             # can reach up to the release height (on a floor a few grains long)
             release = max(height, _heap_top(sim) + params.diameter_max, *record["release_height"][-1:])
+            if record["time"]:
+                # a rain faster than 1/f (the pile-count study's rain_double_rate) would release a
+                # layer onto the one before, still in flight: clear its centres by d_max.  At 1/f it
+                # has fallen exactly d_max, so this never binds (the tolerance absorbs the rounding)
+                fallen = 0.5 * g * (layers * interval - record["time"][-1]) ** 2
+                in_flight = record["release_height"][-1] - fallen + params.diameter_max
+                if in_flight > release + 1e-9 * params.diameter_max:
+                    release = in_flight
             pending.add(np.full(x.size, layers * interval), x, d, np.full(x.size, release))
             for key, value in zip(record, (layers * interval, release, int(x.size))):
                 record[key].append(value)
