@@ -149,6 +149,11 @@ properties:
           bootstrap (the pile bootstrap's error of sigma_h) or delta (the delta-method error from
           the piles' own moments, which does not move with the replicate count)
         enum: [bootstrap, delta]
+      collapse_link:
+        description: >-
+          the link F of the collapse probability P_c = F((w - w_c(L)) / delta(L)): aic (the link of the
+          smallest AIC summed over the sizes, docs/model.md "The collapse probability") or one named
+        enum: [aic, logit, probit, cloglog]
   verification:
     description: the verification target (snakemake verification)
     type: object

@@ -13,7 +13,7 @@ from pilesim.verification import collapse_coverage as coverage
 
 @pytest.fixture(scope="module")
 def paper_like():
-    # 200 studies, each with its own stream: the sample the coverage goal names
+    # 200 studies, each with its own stream: the sample the coverage goal of docs/verification.md names
     return coverage.summary(coverage.run(200, seed=51, replicates=199, forms=("inverse_L",)))
 
 

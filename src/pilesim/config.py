@@ -31,7 +31,8 @@ class StatisticsSettings:
     """Bootstrap replicates and confidence of every interval; the peak model and
     fit window of sigma_h(w); how much wider than its pile bootstrap a w_c(L) interval is
     (``w_c_error_scale``, measured by the verification study critical_width_scatter); what the
-    peak fits weight sigma_h(w) by (``peak_weights``)."""
+    peak fits weight sigma_h(w) by (``peak_weights``); the link of the collapse probability's fits
+    (``collapse_link``: ``aic``, the rule of docs/model.md, or one link named)."""
 
     bootstrap: int = statistics.BOOTSTRAP_REPLICATES
     confidence: float = statistics.CONFIDENCE
@@ -39,8 +40,13 @@ class StatisticsSettings:
     peak_window: float | None = fits.PEAK_WINDOW
     w_c_error_scale: float | dict = dataclasses.field(default_factory=lambda: dict(fits.W_C_ERROR_SCALE))
     peak_weights: str = fits.PEAK_WEIGHTS
+    collapse_link: str = "aic"
 
     def __post_init__(self) -> None:
+        from .analysis.binomial import LINKS
+
+        if self.collapse_link not in ("aic", *LINKS):
+            raise ValueError(f"collapse_link must be 'aic' or one of {LINKS}, got {self.collapse_link!r}")
         if self.peak not in fits.PEAKS:
             raise ValueError(f"peak must be one of {sorted(fits.PEAKS)}, got {self.peak!r}")
         if self.peak_weights not in ("bootstrap", "delta"):

@@ -49,6 +49,7 @@ FIGURES = expand(
         "fig4",
         "fig5",
         "collapse_probability",
+        "collapse_scaling",
     ],
     ext=["pdf", "png"],
 )

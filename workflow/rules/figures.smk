@@ -86,6 +86,28 @@ rule figures_collapse_probability:
         "../scripts/collapse_probability.py"
 
 
+rule figures_collapse_scaling:
+    input:
+        regimes="results/statistics/regimes.parquet",
+        joint="results/statistics/collapse_joint.json",
+    output:
+        pdf=report(
+            "figures/collapse_scaling.pdf",
+            caption="../report/collapse_scaling.rst",
+            category="Figures",
+        ),
+        png="figures/collapse_scaling.png",
+    log:
+        "logs/figures/collapse_scaling.log",
+    benchmark:
+        "benchmarks/figures/collapse_scaling.tsv"
+    localrule: True
+    params:
+        style=FIGS["fig5"]["style"],
+    script:
+        "../scripts/collapse_scaling.py"
+
+
 rule figures_fig3:
     input:
         "results/statistics/heights.parquet",
@@ -125,6 +147,8 @@ rule figures_fig5:
     input:
         peaks="results/statistics/peaks.parquet",
         critical="results/statistics/critical_width.json",
+        sizes="results/statistics/collapse_sizes.csv",
+        joint="results/statistics/collapse_joint.json",
     output:
         pdf=report("figures/fig5.pdf", caption="../report/fig5.rst", category="Figures"),
         png="figures/fig5.png",

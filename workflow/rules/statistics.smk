@@ -101,6 +101,9 @@ rule statistics_summary:
         banks=expand("results/L{L}/bank.parquet", L=LENGTHS),
         peaks="results/statistics/peaks.parquet",
         critical="results/statistics/critical_width.json",
+        sizes="results/statistics/collapse_sizes.csv",
+        joint="results/statistics/collapse_joint.json",
+        quantities="results/statistics/collapse_joint.csv",
     output:
         csv="results/summary.csv",
         md=report(

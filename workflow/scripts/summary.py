@@ -9,4 +9,7 @@ with pipeline.logged(snakemake.log[0]):
         critical_json=i.critical,
         out_csv=snakemake.output.csv,
         out_md=snakemake.output.md,
+        collapse_sizes=i.sizes,
+        collapse_joint=i.joint,
+        collapse_quantities=i.quantities,
     )

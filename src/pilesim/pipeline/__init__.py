@@ -3,10 +3,11 @@ per rule, plain values in, files out (written atomically).  The scripts only unp
 and call ``pipeline.<rule>``; the logic lives in the layers below."""
 
 from .beyond import beyond_analysis
+from .collapse import collapse
 from .comparison import paper_comparison
 from .deposit import bank_table, compile_kernels, deposit_chunk, machine
 from .discharge import concat_tables, discharge_chunk, fig1_pile, refine_widths
-from .figures import collapse_probability, fig1, fig1_forces, fig2, fig3, fig4, fig5
+from .figures import collapse_probability, collapse_scaling, fig1, fig1_forces, fig2, fig3, fig4, fig5
 from .logs import logged, setup_logging
 from .movies import movie
 from .report import config_used
@@ -53,6 +54,7 @@ __all__ = [
     "regimes",
     "peaks",
     "critical_width",
+    "collapse",
     "summary",
     "widening_note",
     "paper_comparison",
@@ -61,6 +63,7 @@ __all__ = [
     "fig1_forces",
     "fig2",
     "collapse_probability",
+    "collapse_scaling",
     "fig3",
     "fig4",
     "fig5",

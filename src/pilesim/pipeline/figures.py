@@ -7,6 +7,7 @@ from collections.abc import Sequence
 
 from ..io import (
     read_bank,
+    read_csv_tables,
     read_json,
     read_table,
 )
@@ -97,7 +98,22 @@ def fig4(height_table: str, peak_table: str, outputs: Sequence[str], style: dict
     figures.fig4(read_table(height_table), read_table(peak_table), outputs, style)
 
 
-def fig5(peak_table: str, critical_json: str, outputs: Sequence[str], style: dict) -> None:
+def fig5(
+    peak_table: str,
+    critical_json: str,
+    outputs: Sequence[str],
+    style: dict,
+    collapse_sizes: str | None = None,
+    collapse_joint: str | None = None,
+) -> None:
     from ..plots import figures
 
-    figures.fig5(read_table(peak_table), read_json(critical_json), outputs, style)
+    sizes = read_csv_tables([collapse_sizes], "why_not") if collapse_sizes else None
+    joint = read_json(collapse_joint) if collapse_joint else None
+    figures.fig5(read_table(peak_table), read_json(critical_json), outputs, style, sizes, joint)
+
+
+def collapse_scaling(regime_table: str, collapse_joint: str, outputs: Sequence[str], style: dict) -> None:
+    from ..plots import collapse
+
+    collapse.collapse_scaling(read_table(regime_table), read_json(collapse_joint), outputs, style)

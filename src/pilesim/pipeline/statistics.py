@@ -112,62 +112,146 @@ def critical_width(peak_table: str, replicates_table: str, confidence: float, ou
     write_json(estimate, out)
 
 
-def summary(bank_tables: Sequence[str], peak_table: str, critical_json: str, out_csv: str, out_md: str) -> None:
+def summary(
+    bank_tables: Sequence[str],
+    peak_table: str,
+    critical_json: str,
+    out_csv: str,
+    out_md: str,
+    collapse_sizes: str | None = None,
+    collapse_joint: str | None = None,
+    collapse_quantities: str | None = None,
+) -> None:
+    """results/summary.csv and .md: N per L; w_c(L) as the paper defines it (the sigma_h peak) and
+    w_half(L) from every discharge; w_c(inf) from the peaks' linear fit in 1/L and from the joint fit
+    of the collapse probability (docs/model.md, "The collapse probability")."""
+    from ..io import read_csv_tables
+
     banks = read_tables(bank_tables)
     p = read_table(peak_table).set_index("L")
     crit = read_json(critical_json)
+    sizes = read_csv_tables([collapse_sizes], "why_not").set_index("L") if collapse_sizes else None
+    joint = read_json(collapse_joint) if collapse_joint else {}
+    quantities = pd.read_csv(collapse_quantities) if collapse_quantities else pd.DataFrame()
     rows = []
     for length, g in banks.groupby("L"):
         pk = p.loc[length] if length in p.index else None
-        rows.append(
-            {
-                "L": length,
-                "piles": len(g),
-                "N_mean": g["N"].mean(),
-                "N_sd": g["N"].std(ddof=1) if len(g) > 1 else 0.0,
-                "piles_not_at_equilibrium": int((~g["equilibrium"]).sum()),
-                "w_c": None if pk is None else pk["w_c"],
-                "w_c_lo": None if pk is None else pk["w_c_lo"],
-                "w_c_hi": None if pk is None else pk["w_c_hi"],
-                "peak_chi2_per_dof": None if pk is None else pk["chi2_per_dof"],
-                "peak_fit_ok": None if pk is None else bool(pk["ok"]),
-                "peak_flag": None if pk is None else pk["flag"],
-            }
-        )
-    table = pd.DataFrame(rows)
-    if crit.get("ok"):
-        extra = {
-            "L": "inf",
-            "w_c": crit["w_c_inf"],
-            "w_c_lo": crit["w_c_inf_lo"],
-            "w_c_hi": crit["w_c_inf_hi"],
-            "peak_chi2_per_dof": crit["chi2_per_dof"],
+        row = {
+            "L": length,
+            "piles": len(g),
+            "N_mean": g["N"].mean(),
+            "N_sd": g["N"].std(ddof=1) if len(g) > 1 else 0.0,
+            "piles_not_at_equilibrium": int((~g["equilibrium"]).sum()),
+            "w_c": None if pk is None else pk["w_c"],
+            "w_c_lo": None if pk is None else pk["w_c_lo"],
+            "w_c_hi": None if pk is None else pk["w_c_hi"],
+            "peak_chi2_per_dof": None if pk is None else pk["chi2_per_dof"],
+            "peak_fit_ok": None if pk is None else bool(pk["ok"]),
+            "peak_flag": None if pk is None else pk["flag"],
         }
+        if sizes is not None and length in sizes.index:
+            sz = sizes.loc[length]
+            row.update({k: sz.get(k, np.nan) for k in ("w_half", "w_half_lo", "w_half_hi")})
+            row["w_half_why_not"] = sz["why_not"]
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    inverse = _quantity(quantities, "inverse_L", "w_inf")
+    if crit.get("ok") or inverse is not None:
+        extra = {"L": "inf"}
+        if crit.get("ok"):
+            extra.update(
+                {
+                    "w_c": crit["w_c_inf"],
+                    "w_c_lo": crit["w_c_inf_lo"],
+                    "w_c_hi": crit["w_c_inf_hi"],
+                    "peak_chi2_per_dof": crit["chi2_per_dof"],
+                }
+            )
+        if inverse is not None:
+            extra.update({"w_half": inverse["estimate"], "w_half_lo": inverse["lo"], "w_half_hi": inverse["hi"]})
         table = pd.concat([table, pd.DataFrame([extra])], ignore_index=True)
     write_csv(table, out_csv)
-    lines = ["| L | piles | N (mean ± sd) | w_c (CI) | peak fit χ²/dof |", "|---|---|---|---|---|"]
+    write_text(_summary_markdown(table, crit, p, sizes is not None, joint, quantities), out_md)
+
+
+def _quantity(quantities: pd.DataFrame, form: str, name: str):
+    if quantities.empty:
+        return None
+    hit = quantities[(quantities["form"] == form) & (quantities["quantity"] == name)]
+    return None if hit.empty else hit.iloc[0]
+
+
+def _interval(value, lo, hi) -> str:
+    return f"{value:.3f} [{lo:.3f}, {hi:.3f}]"
+
+
+def _summary_markdown(table, crit, peaks, with_half: bool, joint: dict, quantities: pd.DataFrame) -> str:
+    head = "| L | piles | N (mean ± sd) | w_c: σ_h peak (CI) | peak fit χ²/dof |"
+    rule = "|---|---|---|---|---|"
+    if with_half:
+        head, rule = head + " w_½: P_c = ½ (CI) |", rule + "---|"
+    lines = [head, rule]
     for _, r in table.iterrows():
         if r["L"] == "inf":
-            lines.append(
-                f"| ∞ (fit in 1/L) | | | {r['w_c']:.3f} [{r['w_c_lo']:.3f}, {r['w_c_hi']:.3f}] | "
-                f"{r['peak_chi2_per_dof']:.2f} (linear fit) |"
-            )
-        else:
-            wc = (
-                f"{r['w_c']:.3f} [{r['w_c_lo']:.3f}, {r['w_c_hi']:.3f}]"
-                if r["peak_fit_ok"]
-                else "not a w_c: " + (r["peak_flag"] or "no peak fitted")
-            )
-            lines.append(
-                f"| {r['L']:g} | {int(r['piles'])} | {r['N_mean']:.1f} ± {r['N_sd']:.1f} | {wc} | "
-                f"{r['peak_chi2_per_dof']:.2f} |"
-            )
+            if pd.notna(r.get("w_c")):
+                cells = f"| ∞ (peaks, linear in 1/L) | | | {_interval(r['w_c'], r['w_c_lo'], r['w_c_hi'])} | "
+                cells += f"{r['peak_chi2_per_dof']:.2f} (linear fit) |"
+                lines.append(cells + (" |" if with_half else ""))
+            continue
+        wc = (
+            _interval(r["w_c"], r["w_c_lo"], r["w_c_hi"])
+            if r["peak_fit_ok"]
+            else "not a w_c: " + (r["peak_flag"] or "no peak fitted")
+        )
+        cells = f"| {r['L']:g} | {int(r['piles'])} | {r['N_mean']:.1f} ± {r['N_sd']:.1f} | {wc} | "
+        cells += f"{r['peak_chi2_per_dof']:.2f} |"
+        if with_half:
+            located = pd.notna(r.get("w_half"))
+            half = _interval(r["w_half"], r["w_half_lo"], r["w_half_hi"]) if located else "none: " + r["w_half_why_not"]
+            cells += f" {half} |"
+        lines.append(cells)
     if not crit.get("ok"):
-        lines.append("")
-        lines.append("w_c(∞): not extrapolated (fewer than two lengths with a fitted peak).")
-    lines.append("")
-    lines.append(f"Intervals: {100 * crit['confidence']:.0f} % bootstrap over piles{widening_note(p)}.")
-    write_text("\n".join(lines) + "\n", out_md)
+        lines += ["", "w_c(∞) of the peaks: not extrapolated (fewer than two lengths with a fitted peak)."]
+    lines += ["", f"Intervals: {100 * crit['confidence']:.0f} % bootstrap over piles{widening_note(peaks)}."]
+    if joint:
+        lines += ["", *_joint_lines(joint, quantities)]
+    return "\n".join(lines) + "\n"
+
+
+def _joint_lines(joint: dict, quantities: pd.DataFrame) -> list[str]:
+    """The joint fit of every discharge in a few lines: w_inf under the two finite forms, theta, the
+    forms' AIC and what they say about a finite limit."""
+    if "forms" not in joint:
+        return [f"Joint fit of the collapse probability: none ({joint.get('why_not', 'not run')})."]
+    used = ", ".join(f"{x:g}" for x in joint["lengths"])
+    out = [
+        f"Joint fit of every discharge ({joint['link']} link; L = {used}; studentised pile-bootstrap intervals):",
+        "",
+    ]
+    out += ["| form of w_c(L) | w_∞ (CI) | θ (CI) | ΔAIC |", "|---|---|---|---|"]
+    best = min(v["aic"] for v in joint["forms"].values())
+    for form, v in joint["forms"].items():
+        w_inf, theta = _quantity(quantities, form, "w_inf"), _quantity(quantities, form, "theta")
+        limit = (
+            _interval(w_inf["estimate"], w_inf["lo"], w_inf["hi"]) if w_inf is not None else "none (no finite limit)"
+        )
+        th = _interval(theta["estimate"], theta["lo"], theta["hi"]) if theta is not None else ""
+        out.append(f"| {FORM_NAMES[form]} | {limit} | {th} | {v['aic'] - best:.1f} |")
+    gap = joint["aic_finite_minus_unbounded"]
+    verdict = "finite" if gap <= -2 else ("without limit" if gap >= 2 else "not decided by these sizes")
+    out += [
+        "",
+        f"w_c(L → ∞) by the AIC rule of docs/model.md: {verdict} (best finite minus best unbounded: {gap:.1f}).",
+    ]
+    return out
+
+
+FORM_NAMES = {
+    "inverse_L": "w_∞ − a/L (the paper's)",
+    "power_L": "w_∞ − A L^(−1/ν)",
+    "log_L": "a + c ln L",
+    "power_growth": "a L^κ",
+}
 
 
 def widening_note(peaks: pd.DataFrame) -> str:

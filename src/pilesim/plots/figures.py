@@ -258,8 +258,17 @@ def fig4(heights: pd.DataFrame, peaks: pd.DataFrame, outputs, style: dict | None
         save(fig, outputs)
 
 
-def fig5(peaks: pd.DataFrame, critical: dict, outputs, style: dict | None = None) -> None:
-    """w_c(L) against 1/L with the weighted linear fit and its extrapolation to 1/L = 0."""
+def fig5(
+    peaks: pd.DataFrame,
+    critical: dict,
+    outputs,
+    style: dict | None = None,
+    sizes: pd.DataFrame | None = None,
+    joint: dict | None = None,
+) -> None:
+    """The sigma_h peak's w_c(L) (the paper's definition) against 1/L with the weighted linear fit and
+    its extrapolation to 1/L = 0; beside it w_half(L) of the collapse probability and every form the
+    joint fit gives w_c(L) (:mod:`.collapse`)."""
     with plt.rc_context({**STYLE, **(style or {})}):
         fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, 2.6))
         ok = peaks[peaks["ok"]]
@@ -271,11 +280,17 @@ def fig5(peaks: pd.DataFrame, critical: dict, outputs, style: dict | None = None
             fmt="o",
             color="k",
             capsize=2,
-            label=r"$w_c(L)$",
+            label=r"$w_c(L)$: $\sigma_h$ peak",
         )
+        if sizes is not None and joint is not None:
+            from .collapse import draw_forms
+
+            draw_forms(ax, sizes, joint, max(x.max() if x.size else 0.05, 0.01) * 1.05)
         if critical.get("ok"):
             grid = np.linspace(0, max(x.max() if x.size else 0.05, 0.01) * 1.05, 50)
-            ax.plot(grid, critical["w_c_inf"] + critical["slope"] * grid, color="tab:blue", lw=0.9, label="linear fit")
+            ax.plot(
+                grid, critical["w_c_inf"] + critical["slope"] * grid, color="tab:blue", lw=0.9, label="peak: linear fit"
+            )
             ax.errorbar(
                 [0.0],
                 [critical["w_c_inf"]],
@@ -290,5 +305,5 @@ def fig5(peaks: pd.DataFrame, critical: dict, outputs, style: dict | None = None
         ax.set_xlim(left=-0.002)
         ax.set_xlabel(r"$1/L$")
         ax.set_ylabel(r"$w_c/\bar d$")
-        ax.legend(frameon=False)
+        ax.legend(frameon=False, fontsize="x-small")
         save(fig, outputs)
