@@ -75,3 +75,26 @@ def test_the_pages_calibration_tables_are_the_ones_its_piles_give():
     docs = Path(__file__).resolve().parents[1] / "docs"
     tracked = block_of((docs / "reproduction.md").read_text(), CALIBRATION)
     assert tracked == calibration_tables(docs / "calibration_piles.csv").strip(), "run: pilesim readme --settings-only"
+
+
+def test_the_rain_effect_pairs_piles_and_reads_the_shift_from_the_differences():
+    from pilesim.verification.calibration_runs import rain_effect
+
+    before = pd.DataFrame(
+        {"rain": "before", "L": 50.0, "pile": range(4), "N": [100, 110, 120, 130], "equilibrium": True}
+    )
+    before["centre_height"], before["release_max"], before["peak_overlap"] = 5.0, float("nan"), 0.2
+    after = before.assign(rain="after", N=before["N"] + [2, 4, 2, 4], release_max=50.0, peak_overlap=0.1)
+    after = pd.concat([after, after.iloc[:1].assign(pile=9, N=999)])  # a pile without a pair is left out
+    row = rain_effect(pd.concat([before, after])).iloc[0]
+    assert row["piles"] == 4 and row["N_after"] == pytest.approx(118.0)
+    # the paired differences 2, 4, 2, 4: mean 3, sd 2/sqrt(3), se 1/sqrt(3): far below the unpaired 6.5
+    assert row["N_shift"] == pytest.approx(3.0) and row["N_shift_se"] == pytest.approx(3**-0.5)
+    assert row["overlap_max_before"] == 0.2 and row["overlap_max_after"] == 0.1 and row["at_rest"]
+
+
+def test_the_cost_is_read_from_cpu_seconds_where_they_are_recorded():
+    rows = pd.DataFrame(
+        {"choice": ["default"] * 2, "L": 25.0, "pile": [0, 1], "N": [30, 32], "equilibrium": True}
+    ).assign(wall_s=[9.0, 9.0], cpu_s=[1.0, 3.0])
+    assert summary(rows)["cost_s_per_pile"].iloc[0] == pytest.approx(2.0)

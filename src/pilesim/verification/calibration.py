@@ -1,7 +1,8 @@
 """The calibration rule of docs/reproduction.md, applied: which reading of the paper's text becomes the
 default protocol, decided by N_L alone.
 
-Input: one row per deposited pile (choice, L, pile, N, equilibrium, wall_s), the same piles under every
+Input: one row per deposited pile (choice, L, pile, N, equilibrium, wall_s and,
+from 0.6.0, cpu_s), the same piles under every
 candidate.  :func:`summary` gives N_L per candidate with its standard error and the paired shift from
 the default; :func:`verdict` applies the rule: a candidate passes if every pile reached static
 equilibrium and |N_L - P_L| <= s_L at every size it ran; among those that pass the smallest
@@ -35,7 +36,7 @@ MAX_STUDY_S = 1800.0
 
 def summary(records: pd.DataFrame) -> pd.DataFrame:
     """One row per (choice, L): piles, mean N and its standard error, the shift from the default's
-    same piles and its standard error, unrelaxed piles, mean wall seconds per pile."""
+    same piles and its standard error, unrelaxed piles, mean seconds per pile (CPU where recorded, else wall)."""
     rows = []
     base = records[records["choice"] == "default"].set_index(["L", "pile"])["N"]
     for (choice, length), g in records.groupby(["choice", "L"], sort=False):
@@ -51,7 +52,8 @@ def summary(records: pd.DataFrame) -> pd.DataFrame:
                 "shift": float(paired.mean()) if paired.size else math.nan,
                 "shift_se": float(paired.std(ddof=1) / math.sqrt(paired.size)) if paired.size > 1 else math.nan,
                 "unrelaxed": int((~g["equilibrium"].astype(bool)).sum()),
-                "wall_s_per_pile": float(g["wall_s"].mean()),
+                # CPU seconds where recorded (0.6.0 on): the wall also counts whatever shares the cores
+                "cost_s_per_pile": float(g["cpu_s" if "cpu_s" in g else "wall_s"].mean()),
             }
         )
     return pd.DataFrame(rows)
@@ -69,8 +71,8 @@ def verdict(table: pd.DataFrame, paper: dict[float, tuple[float, float]], defaul
         z = [(g.at[length, "N_mean"] - paper[length][0]) / paper[length][1] for length in sizes]
         outside = [f"{length:g}" for length, zl in zip(sizes, z) if abs(zl) > 1.0]
         unrelaxed = int(g["unrelaxed"].sum())
-        cost = sum(g.at[length, "wall_s_per_pile"] for length in sizes) / max(
-            sum(default.at[length, "wall_s_per_pile"] for length in sizes if length in default.index), 1e-300
+        cost = sum(g.at[length, "cost_s_per_pile"] for length in sizes) / max(
+            sum(default.at[length, "cost_s_per_pile"] for length in sizes if length in default.index), 1e-300
         )
         reasons = []
         if outside:

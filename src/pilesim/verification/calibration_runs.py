@@ -9,6 +9,7 @@ deposits one candidate's piles (a combination of two is ``a+b``) and writes its 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 
@@ -50,14 +51,17 @@ def candidate_params(choice: str) -> Params:
 
 def deposit_candidate(choice: str, piles: dict[float, int], seed: int = RULE_SEED) -> pd.DataFrame:
     """One row per deposited pile of ``choice``: N, whether it reached the bank's equilibrium, its wall
-    seconds on one core, its centre height and the highest release and the deepest overlap of its rain."""
+    and CPU seconds, its centre height and the highest release and the deepest overlap of its rain. The
+    engine is compiled first (a small pile, not recorded), so that no pile's seconds hold the compilation,
+    and the cost is read from CPU seconds: the wall also counts whatever else shares the cores."""
     params = candidate_params(choice)
+    deposit(10.0, seed, params, pile_id=0)
     rows = []
     for length, count in piles.items():
         for k in range(count):
-            wall0 = time.perf_counter()
+            wall0, cpu0 = time.perf_counter(), time.process_time()
             pile = deposit(float(length), seed, params, pile_id=k)
-            wall = time.perf_counter() - wall0
+            wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
             layers, a = pile.meta["rain_layers"], pile.arrays()
             rows.append(
                 {
@@ -67,12 +71,66 @@ def deposit_candidate(choice: str, piles: dict[float, int], seed: int = RULE_SEE
                     "N": pile.n,
                     "equilibrium": bool(pile.meta["equilibrium"]),
                     "wall_s": round(wall, 3),
+                    "cpu_s": round(cpu, 3),
                     "centre_height": centre_height(a["positions"][:, 0], a["positions"][:, 1], a["diameters"]),
                     "release_max": max(layers["release_height"]),
                     "peak_overlap": pile.meta["peak_overlap"],
                 }
             )
     return pd.DataFrame(rows)
+
+
+def rain_effect(piles: pd.DataFrame) -> pd.DataFrame:
+    """The corrected rain against the one before it on the same piles (docs/rain_release_piles.csv:
+    one row per pile and ``rain``, ``before`` or ``after``): per L the piles, N and h/L before and
+    after with their standard errors, the paired shifts, the highest release after, and the deepest
+    overlap of the rain before and after."""
+    rows = []
+    for length, g in piles.groupby("L"):
+        b = g[g["rain"] == "before"].set_index("pile")
+        a = g[g["rain"] == "after"].set_index("pile")
+        common = b.index.intersection(a.index)
+        b, a = b.loc[common], a.loc[common]
+        dn, dh = a["N"] - b["N"], (a["centre_height"] - b["centre_height"]) / length
+        root = math.sqrt(len(common))
+        rows.append(
+            {
+                "L": float(length),
+                "piles": len(common),
+                "N_before": b["N"].mean(),
+                "N_before_se": b["N"].std(ddof=1) / root,
+                "N_after": a["N"].mean(),
+                "N_after_se": a["N"].std(ddof=1) / root,
+                "N_shift": dn.mean(),
+                "N_shift_se": dn.std(ddof=1) / root,
+                "h_over_L_before": (b["centre_height"] / length).mean(),
+                "h_over_L_after": (a["centre_height"] / length).mean(),
+                "h_over_L_shift": dh.mean(),
+                "h_over_L_shift_se": dh.std(ddof=1) / root,
+                "release_max_after": a["release_max"].max(),
+                "overlap_max_before": b["peak_overlap"].max(),
+                "overlap_max_after": a["peak_overlap"].max(),
+                "at_rest": bool(a["equilibrium"].all() and b["equilibrium"].all()),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def rain_effect_markdown(piles: pd.DataFrame) -> str:
+    t = rain_effect(piles)
+    lines = [
+        "| L | piles | N before | N after | shift | h/L before → after | shift | highest release after "
+        "| deepest overlap before → after |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in t.itertuples():
+        lines.append(
+            f"| {r.L:g} | {r.piles} | {r.N_before:.1f} ± {r.N_before_se:.1f} | {r.N_after:.1f} ± {r.N_after_se:.1f} "
+            f"| {r.N_shift:+.1f} ± {r.N_shift_se:.1f} | {r.h_over_L_before:.3f} → {r.h_over_L_after:.3f} "
+            f"| {r.h_over_L_shift:+.4f} ± {r.h_over_L_shift_se:.4f} | {r.release_max_after:g} "
+            f"| {r.overlap_max_before:.3f} → {r.overlap_max_after:.3f} |"
+        )
+    return "\n".join(lines) + "\n"
 
 
 def main(argv: list[str] | None = None) -> int:
