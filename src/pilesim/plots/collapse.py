@@ -44,11 +44,14 @@ def draw_forms(ax, sizes: pd.DataFrame, summary: dict, x_max: float) -> None:
     )
     if "forms" not in summary:
         return
-    lengths = 1.0 / np.linspace(x_max, 1e-4, 200)
     best = summary["forms"]
     for form in scaling.FORMS:
         if form not in best:
             continue
+        # a form without a finite limit runs off to infinity at 1/L = 0: drawn up to the largest
+        # size it predicts, where the forms part
+        end = 1e-4 if scaling.FORMS[form][1] else 1.0 / max(scaling.PREDICTION_LENGTHS)
+        lengths = 1.0 / np.linspace(x_max, end, 200)
         q = len(scaling.FORMS[form][0])
         curve = scaling.critical_width(form, form_parameters(summary, form)[:, :q], lengths)[0]
         gap = best[form]["aic"] - min(v["aic"] for v in best.values())
