@@ -106,14 +106,14 @@ def test_dt_observables_compares_every_observable_with_the_finest_step():
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the unstable step leaves piles short of equilibrium first
-        t = dt_observables({10.0: 4}, [1.0, 3.0, 5.0], (0.04, 0.16, 0.9), seed=2, replicates=50)
+        t = dt_observables({10.0: 4}, [1.0, 3.0, 5.0], (0.04, 0.16, 0.95), seed=2, replicates=50)
     ref = t[t["dt_safety"] == 0.04]
     assert set(ref["observable"]) == {"N", "mean_h_over_L", "sigma_h_over_L", "F(s)", "w_c"}
     coarse = t[(t["dt_safety"] == 0.16) & (t["observable"] == "F(s)")]
     assert len(coarse) == 3 and coarse["ks_p"].between(0, 1).all()
     # far beyond the bound of the stiffest many-contact modes the pile blows up: recorded, not hidden
     v = verdict(t).set_index("dt_safety")
-    assert bool(v.loc[0.9, "unstable"]) and not bool(v.loc[0.04, "unstable"])
+    assert bool(v.loc[0.95, "unstable"]) and not bool(v.loc[0.04, "unstable"])
     assert "overlaps" in t[t["observable"] == "stable"]["unstable"].iloc[0]
 
 
@@ -354,20 +354,19 @@ def test_the_scatter_of_independent_banks_is_set_against_their_bootstrap_errors(
     # sigma_h maximum, after the coarse grid (whose rows are those of the bank without refinement)
     coarse = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]
     grid = {"min": 1.0, "max": 4.0, "step": 0.5, "refine": {"step": 0.25, "half_width": 0.5}}
-    # 0.3.0's hole (whole floor sites removed): the bank of 0.3.0, bit for bit
-    lattice = DischargeProtocol(hole_edges="lattice")
-    d = bank_discharges(25.0, 8, 3, coarse, protocol=lattice, refinement=grid)
-    assert set(d["seed"]) == {3}
+    d = bank_discharges(25.0, 8, 6, coarse, refinement=grid)
+    assert set(d["seed"]) == {6}
     on_grid = d[d["w"].isin(coarse)]
     assert len(on_grid) == 8 * 7
     top = on_grid.groupby("w")["centre_height"].std().idxmax()
     added = sorted(set(d["w"]) - set(coarse))
     assert added == [w for w in (top - 0.25, top + 0.25) if 1.0 <= w <= 4.0] and len(d) == 8 * (7 + len(added))
     row = critical_width_of_bank(d, replicates=50)
-    assert row["L"] == 25.0 and row["seed"] == 3 and row["piles"] == 8
-    # this bank's fit (8 piles) is a peak narrower than the 0.25 grid: since 0.3.0 it is flagged "peak
-    # not resolved", and a flagged bank gives the scatter study no w_c (nor an interval). (With the
-    # exact hole of 0.4.0 the same piles give a resolved peak: the seed-5 bank below plays that part.)
+    assert row["L"] == 25.0 and row["seed"] == 6 and row["piles"] == 8
+    # this bank's fit (8 piles) is a peak narrower than the 0.25 grid (FWHM 0.149): flagged "peak not
+    # resolved", and a flagged bank gives the scatter study no w_c (nor an interval). (Up to 0.5.0 the
+    # seed-3 bank with 0.3.0's lattice hole played this part; on the corrected rain of 0.6.0 its peak is
+    # resolved, and of seeds 1-15 with either hole only seed 6 with the exact hole is not.)
     from pilesim.analysis.fits import NOT_RESOLVED
 
     assert row["flag"].startswith(NOT_RESOLVED) and "full width at half maximum" in row["flag"]
