@@ -98,3 +98,14 @@ def test_the_cost_is_read_from_cpu_seconds_where_they_are_recorded():
         {"choice": ["default"] * 2, "L": 25.0, "pile": [0, 1], "N": [30, 32], "equilibrium": True}
     ).assign(wall_s=[9.0, 9.0], cpu_s=[1.0, 3.0])
     assert summary(rows)["cost_s_per_pile"].iloc[0] == pytest.approx(2.0)
+
+
+def test_a_candidate_within_the_spread_at_fewer_sizes_than_the_papers_is_not_judged():
+    paper = {25.0: (30.0, 10.0), 50.0: (190.0, 30.0)}
+    rows = pd.DataFrame(
+        {"choice": ["default", "default", "short"], "L": [25.0, 50.0, 25.0], "pile": 0, "N": [30, 190, 30]}
+    ).assign(equilibrium=True, wall_s=1.0)
+    rows = pd.concat([rows, rows.assign(pile=1)])
+    v = verdict(summary(rows), paper, 60.0).set_index("choice")
+    assert v.at["default", "chosen"] and not v.at["short", "passes"]
+    assert v.at["short", "why_not"] == "not judged: run at L = 25 only"

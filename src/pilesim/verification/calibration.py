@@ -79,6 +79,11 @@ def verdict(table: pd.DataFrame, paper: dict[float, tuple[float, float]], defaul
             reasons.append(f"outside the paper's spread at L = {', '.join(outside)}")
         if unrelaxed:
             reasons.append(f"{unrelaxed} pile(s) not at rest within the cap")
+        if not reasons and len(sizes) < len(paper):
+            # a candidate within the spread at the sizes it ran, not yet run at the others: its runs are
+            # unfinished, so it is not judged (a reading of item 2, made at 0.6.0 after the runs: every
+            # candidate deposits every size, and a fail at one size ends a candidate's runs)
+            reasons.append(f"not judged: run at L = {', '.join(f'{x:g}' for x in sizes)} only")
         out.append(
             {
                 "choice": choice,
