@@ -54,25 +54,24 @@ def _pile_outcomes(rho, piles, w, seed):
     return (w[None, :] > latent).astype(float)
 
 
-def test_pile_robust_error_equals_the_model_error_for_independent_discharges():
+def _robust_over_model_variance(rho, seed):
+    """The pile-robust variance of the centre over the model-based one, 3000 piles at 13 widths."""
     w = np.arange(2.5, 5.51, 0.25)
-    y = _pile_outcomes(0.0, 3000, w, seed=3)
+    y = _pile_outcomes(rho, 3000, w, seed=seed)
     k, n = collapse.weighted_counts(y)
     fit = collapse.fit_size(w, k, n, "probit")
     robust = binomial.cluster_covariance("probit", collapse.size_predictor(w), fit.theta, y)[0]
     model = np.linalg.inv(fit.information[0])
-    assert robust[0, 0] / model[0, 0] == pytest.approx(1.0, abs=0.15)
+    return robust[0, 0] / model[0, 0]
+
+
+def test_pile_robust_error_equals_the_model_error_for_independent_discharges():
+    assert _robust_over_model_variance(0.0, seed=3) == pytest.approx(1.0, abs=0.15)
 
 
 def test_pile_robust_error_sees_the_correlation_of_a_piles_discharges():
-    w = np.arange(2.5, 5.51, 0.25)
-    y = _pile_outcomes(0.9, 3000, w, seed=4)
-    k, n = collapse.weighted_counts(y)
-    fit = collapse.fit_size(w, k, n, "probit")
-    robust = binomial.cluster_covariance("probit", collapse.size_predictor(w), fit.theta, y)[0]
-    model = np.linalg.inv(fit.information[0])
     # a pile with rho = 0.9 is nearly one draw of its transition: its 13 discharges count as few
-    assert robust[0, 0] / model[0, 0] > 3.0
+    assert _robust_over_model_variance(0.9, seed=4) > 3.0
 
 
 def _study(length, heights):

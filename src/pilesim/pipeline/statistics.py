@@ -9,6 +9,7 @@ import pandas as pd
 
 from ..analysis import fits, statistics
 from ..io import (
+    read_csv_tables,
     read_json,
     read_table,
     read_tables,
@@ -125,8 +126,6 @@ def summary(
     """results/summary.csv and .md: N per L; w_c(L) as the paper defines it (the sigma_h peak) and
     w_half(L) from every discharge; w_c(inf) from the peaks' linear fit in 1/L and from the joint fit
     of the collapse probability (docs/model.md, "The collapse probability")."""
-    from ..io import read_csv_tables
-
     banks = read_tables(bank_tables)
     p = read_table(peak_table).set_index("L")
     crit = read_json(critical_json)
