@@ -44,6 +44,20 @@ properties:
       min: {type: number, minimum: 0}
       max: {type: number, minimum: 0}
       step: {type: number, exclusiveMinimum: 0}
+      per_length:
+        description: >-
+          L -> {min, max, anchors}: at that L only the grid's points between min and max are
+          discharged (same step, same refinement), and the anchors (grid points outside them, e.g. a
+          clogged and a collapsed end); the other sizes keep min ... max
+        type: object
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [min, max]
+          properties:
+            min: {type: number, minimum: 0}
+            max: {type: number, minimum: 0}
+            anchors: {type: array, items: {type: number, minimum: 0}}
       refine:
         description: >-
           widths added inside each L's peak window after the coarse grid is discharged: every

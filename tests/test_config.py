@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 from pilesim.checks import check_config
-from pilesim.config import format_width, make_discharge, pile_chunks, width_grid
+from pilesim.config import format_width, make_discharge, pile_chunks, width_grid, widths_at_length
 
 
 def test_width_has_one_spelling():
@@ -79,6 +79,35 @@ def _config(**changes):
 def test_bad_values_name_their_key(changes, key):
     with pytest.raises(ValueError, match=f"'{key}'"):
         check_config(_config(**changes))
+
+
+def test_a_size_may_discharge_only_part_of_the_grid():
+    widths = {"min": 1.0, "max": 7.0, "step": 0.5, "refine": {"step": 0.25, "half_width": 0.5}}
+    widths["per_length"] = {250: {"min": 3.5, "max": 6.0, "anchors": [8.0, 2.0]}, "175": {"min": 3.0, "max": 5.5}}
+    at_250 = widths_at_length(widths, 250.0)
+    assert width_grid(at_250) == [2.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 8.0] and at_250["refine"] == widths["refine"]
+    assert width_grid(widths_at_length(widths, 175))[0] == 3.0  # a key spelt as text
+    assert width_grid(widths_at_length(widths, 125.0)) == width_grid(widths)  # a size not listed: the grid
+    assert "per_length" not in widths_at_length(widths, 125.0)
+    config = _config(lengths=[10, 20], piles={10: 2, 20: 2}, widths=dict(widths, per_length={20: {"min": 2, "max": 4}}))
+    check_config(config)
+
+
+@pytest.mark.parametrize(
+    "per_length, message",
+    [
+        ({30: {"min": 2.0, "max": 4.0}}, "not one of lengths"),
+        ({20: {"min": 2.25, "max": 4.0}}, "not on the grid"),
+        ({20: {"min": 2.0, "max": 4.0, "anchors": [5.5]}}, "anchors': 5.5 is not on the grid"),
+        ({20: {"min": 4.0, "max": 2.0}}, "min <= max"),
+        ({"twenty": {"min": 2.0, "max": 4.0}}, "a length L"),
+    ],
+)
+def test_a_part_of_the_grid_off_its_points_or_for_a_size_not_run_is_refused(per_length, message):
+    config = _config(lengths=[10, 20], piles={10: 2, 20: 2})
+    config["widths"] = dict(config["widths"], per_length=per_length)
+    with pytest.raises(ValueError, match=message):
+        check_config(config)
 
 
 def test_discharge_equilibrium_overrides_merge_with_its_defaults():

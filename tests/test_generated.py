@@ -110,14 +110,15 @@ def test_a_file_without_the_markers_is_refused():
 
 
 def _comparison(value_n, value_wc, verdict_wc):
+    """Two claims as the comparison writes them: N_L (calibrated) and w_c(inf) (a prediction)."""
     return pd.DataFrame(
         {
-            "quantity": ["N", "w_c(inf): linear extrapolation"],
+            "claim": ["grains_per_pile", "critical_width_infinity"],
+            "title": ["N_L, the grains per pile", "w_c(∞) = 5.0 ± 0.1"],
+            "role": ["calibrated", "prediction"],
+            "quantity": ["N_L", "w_∞ of the joint fit"],
             "L": [25.0, float("nan")],
-            "paper": [30.0, 5.0],
-            "paper_error": [10.0, 0.1],
-            "paper_error_kind": ["spread", "standard_error"],
-            "paper_reads": ["", ""],
+            "paper_reads": ["(3 ± 1) × 10", "(5.0 ± 0.1)d"],
             "pilesim": [value_n, value_wc],
             "pilesim_lo": [value_n - 2, value_wc - 0.3],
             "pilesim_hi": [value_n + 2, value_wc + 0.3],
@@ -149,17 +150,25 @@ def test_the_two_protocols_stand_side_by_side_row_by_row(tmp_path):
         }
     )
     lines = table.splitlines()
-    assert lines[0] == "| quantity | L | paper | default [interval] | verdict | literal [interval] | verdict |"
-    # a row the second protocol lacks says so; the paper's cell is its value and error
-    assert "| N | 25 | 30 ± 10 | 40 [38, 42] | differs | — | not run |" in lines
     assert (
-        "| w_c(inf): linear extrapolation |  | 5 ± 0.1 | 4.9 [4.6, 5.2] | agrees | 5.6 [5.3, 5.9] | differs |" in lines
+        lines[0] == "| claim | L | what is measured | paper | default [interval] | part | literal [interval] | part |"
     )
-    # w_c(L) from each summary; a flagged peak gives no value, and its flag is the verdict
-    row = next(r for r in lines if r.startswith("| w_c(L)") and "| 50 |" in r)
-    assert "| 3.5 [3.4, 3.6] | prediction | — | peak not resolved: narrow |" in row
+    # a row the second protocol lacks says so; each claim's first row carries its verdict under each
+    n_row = next(r for r in lines if "| N_L |" in r)
+    assert "N_L, the grains per pile (default: **differs**; literal: **not run at this configuration**)" in n_row
+    assert n_row.endswith("| 25 | N_L | (3 ± 1) × 10 | 40 [38, 42] | differs | — | not run |")
+    wc = next(r for r in lines if "w_∞ of the joint fit" in r)
+    assert (
+        "(default: **agrees**; literal: **differs**)" in wc
+        and "| 4.9 [4.6, 5.2] | agrees | 5.6 [5.3, 5.9] | differs |" in wc
+    )
+    # w_c(L) from each summary, as information; a flagged peak gives no value, and its flag is the part
+    row = next(r for r in lines if "w_c(L): the centre" in r and "| 50 |" in r)
+    assert "| 3.5 [3.4, 3.6] | information | — | peak not resolved: narrow |" in row
     assert not any("| inf |" in r for r in lines)
-    assert table.rstrip().endswith("literal: 1 differs, 1 prediction, 1 peak not resolved: narrow.")
+    # each protocol's tally counts its predictions only
+    assert "default: 1 predictions: 1 agrees. N_L is calibrated (not a prediction): 0 of 1 sizes" in table
+    assert "literal: 1 predictions: 1 differs. N_L is calibrated (not a prediction): 0 of 0 sizes" in table
 
 
 def test_the_side_by_side_block_is_written_when_the_literal_scenario_has_run(tmp_path):
@@ -182,5 +191,5 @@ def test_the_side_by_side_block_is_written_when_the_literal_scenario_has_run(tmp
     assert lines[0].startswith("pilesim 9.9 at commit abc1234;")
     assert (
         lines[1].startswith("The scenario `literal`, one of `snakemake beyond`'s: pilesim 9.9")
-        and "| N | 25 | 30 ± 10 | 40 [38, 42] | differs | 49 [47, 51] | differs |" in block
+        and "| 25 | N_L | (3 ± 1) × 10 | 40 [38, 42] | differs | 49 [47, 51] | differs |" in block
     )

@@ -73,15 +73,21 @@ def test_full_run_makes_all_five_figures_and_the_summary(project):
 def test_the_run_compares_itself_with_the_paper(project):
     import pandas as pd
 
-    table = pd.read_csv(project / "results" / "paper_comparison.csv")
-    # L = 10 and 15 are not the paper's sizes: every per-size row says so, none invents a verdict
-    n_rows = table[table["quantity"] == "N"]
+    from pilesim.analysis.comparison import tally
+    from pilesim.io import paper_values_path, read_yaml
+
+    table = pd.read_csv(project / "results" / "paper_comparison.csv", keep_default_na=False, na_values=[""])
+    # L = 10 and 15 are not the paper's sizes: every per-size row of N_L says so, none invents a verdict
+    n_rows = table[table["claim"] == "grains_per_pile"]
     assert list(n_rows["L"]) == [25, 50, 75, 100, 125]
     assert set(n_rows["verdict"]) == {"not run at this configuration"}
-    # 11 rows of the paper's numbers and statements, and one row of F(s)'s tail per size run
-    assert len(table) == 11 + 2 and table["verdict"].notna().all()
+    # one verdict per claim of the paper, in its order; F(s) is judged at L = 75 only, which is not run
+    claims = [c["name"] for c in read_yaml(paper_values_path())["claims"]]
+    verdicts = tally(table).set_index("claim")["verdict"]
+    assert list(verdicts.index) == claims and table["verdict"].notna().all()
+    assert verdicts["exponential_below_w1"] == "not run at this configuration"
     md = (project / "results" / "paper_comparison.md").read_text()
-    assert md.count("not run at this configuration") >= 7
+    assert md.count("not run at this configuration") >= 7 and "predictions:" in md
     regimes = pd.read_parquet(project / "results" / "statistics" / "regimes.parquet")
     assert set(regimes["regime"]) <= {"one exponential", "two scales", "one large scale"}
     assert (project / "figures" / "collapse_probability.pdf").stat().st_size > 1000

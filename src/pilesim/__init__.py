@@ -26,4 +26,4 @@ __all__ = [
     "read_pile",
     "write_pile",
 ]
-__version__ = "0.6.0"
+__version__ = "0.7.0"

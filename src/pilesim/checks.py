@@ -81,6 +81,7 @@ def check_widths(config: dict[str, Any], limits: Limits) -> None:
     names = [format_width(x) for x in width_grid(w)]
     if len(set(names)) != len(names):
         raise ValueError("config key 'widths': the step is finer than 1e-4, widths would share a name")
+    check_widths_per_length(config, lo, step)
     refine = w.get("refine")
     if refine is not None:
         fine, half = refinement("widths.refine", step, refine)
@@ -92,6 +93,31 @@ def check_widths(config: dict[str, Any], limits: Limits) -> None:
             )
         if fine < 1e-4:
             raise ValueError("config key 'widths.refine.step': finer than 1e-4, widths would share a name")
+
+
+def check_widths_per_length(config: dict[str, Any], lo: float, step: float) -> None:
+    """widths.per_length: each entry a size of ``lengths``, its min and max on the grid's own points
+    (min + k step), so that every size's widths share the grid's names and refinement."""
+    lengths = [float(x) for x in config["lengths"]]
+    for key, entry in (config["widths"].get("per_length") or {}).items():
+        where = f"widths.per_length.{key}"
+        try:
+            length = float(key)
+        except ValueError:
+            raise ValueError(f"config key '{where}': a length L, got {key!r}") from None
+        if not any(math.isclose(length, x, abs_tol=1e-9) for x in lengths):
+            raise ValueError(f"config key '{where}': L = {length:g} is not one of lengths {lengths}")
+        bounds = [finite_number(f"{where}.{k}", entry[k]) for k in ("min", "max")]
+        if not 0 <= bounds[0] <= bounds[1]:
+            raise ValueError(f"config key '{where}': need 0 <= min <= max, got {entry!r}")
+        anchors = [finite_number(f"{where}.anchors", x) for x in entry.get("anchors") or ()]
+        for name, x in [*zip(("min", "max"), bounds), *(("anchors", a) for a in anchors)]:
+            k = (x - lo) / step
+            if abs(k - round(k)) > 1e-6:
+                raise ValueError(
+                    f"config key '{where}.{name}': {x:g} is not on the grid widths.min + k widths.step "
+                    f"({lo:g} + k {step:g})"
+                )
 
 
 def check_piles(config: dict[str, Any], limits: Limits, lengths: list[float]) -> None:

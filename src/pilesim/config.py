@@ -150,6 +150,21 @@ def format_length(length: float) -> str:
     return format_width(length).removesuffix(".0")
 
 
+def widths_at_length(widths: dict[str, Any], length: float) -> dict[str, Any]:
+    """The widths discharged at L: the configuration's grid, or, where ``widths.per_length`` names L,
+    the same grid's points (same step, same refinement) between that entry's min and max only, with
+    its ``anchors`` (widths outside them: a clogged and a collapsed end) in ``anchors``."""
+    own = {}
+    for key, value in (widths.get("per_length") or {}).items():
+        if math.isclose(float(key), float(length), abs_tol=1e-9):
+            own = value
+    out = {k: v for k, v in widths.items() if k != "per_length"}
+    out.update({k: float(own[k]) for k in ("min", "max") if k in own})
+    if own.get("anchors"):
+        out["anchors"] = sorted(float(x) for x in own["anchors"])
+    return out
+
+
 def pile_chunks(piles: int, chunk_size: int) -> list[list[int]]:
     """Pile ids per chunk: chunk k holds [k c, (k + 1) c)."""
     return [list(range(k, min(k + chunk_size, piles))) for k in range(0, piles, chunk_size)]

@@ -17,6 +17,7 @@ from pilesim.config import (
     length_chunks,
     piles_for,
     width_grid,
+    widths_at_length,
 )
 
 # what the schema cannot say, before any job runs; then the configuration is the
@@ -31,6 +32,16 @@ LIBRARY_PINS = pin_libraries(os.environ)
 
 LENGTHS = [format_length(length) for length in RESOLVED["lengths"]]
 WIDTHS = [format_width(w) for w in width_grid(RESOLVED["widths"])]  # the coarse grid
+
+
+def coarse_widths(length):
+    """The coarse grid at L: WIDTHS, or the part of it widths.per_length gives that L."""
+    return [
+        format_width(w)
+        for w in width_grid(widths_at_length(RESOLVED["widths"], float(length)))
+    ]
+
+
 PHYSICS = RESOLVED["params"]
 DEPOSITION = RESOLVED["deposition"]
 DISCHARGE = RESOLVED["discharge"]
@@ -83,7 +94,7 @@ def coarse_chunks(wildcards):
         f"L{length}": expand(
             "results/L{L}/discharge/w{w}/chunk{k}.parquet",
             L=length,
-            w=WIDTHS,
+            w=coarse_widths(length),
             k=chunk_ids(length),
         )
         for length in LENGTHS
@@ -99,7 +110,7 @@ def widths_at(length):
     """
     choice = checkpoints.discharge_refine_widths.get().output[LENGTHS.index(length)]
     added = [format_width(w) for w in read_json(choice)["added"]]
-    return sorted(WIDTHS + added, key=float)
+    return sorted(coarse_widths(length) + added, key=float)
 
 
 def discharge_chunks(wildcards):

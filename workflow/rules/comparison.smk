@@ -1,5 +1,5 @@
-# Stage 5: the paper, side by side -- every number it reports against pilesim's, with a
-# verdict.  The paper's values are a versioned data file of the package (an input:
+# Stage 5: the paper, side by side -- every claim it makes judged once, where it makes it,
+# against its numbers as printed.  The paper's values are a versioned data file of the package (an input:
 # editing it reruns this rule alone).
 from pilesim.io import paper_values_path
 
@@ -9,11 +9,12 @@ rule comparison_paper:
         paper=paper_values_path(),
         banks=expand("results/L{L}/bank.parquet", L=LENGTHS),
         discharges=expand("results/L{L}/discharges.parquet", L=LENGTHS),
-        heights="results/statistics/heights.parquet",
-        sigma="results/statistics/sigma_bootstrap.parquet",
         peaks="results/statistics/peaks.parquet",
+        peak_replicates="results/statistics/critical_width_bootstrap.parquet",
         critical="results/statistics/critical_width.json",
         boundaries="results/statistics/regime_boundaries.csv",
+        joint="results/statistics/collapse_joint.csv",
+        joint_summary="results/statistics/collapse_joint.json",
     output:
         csv=report(
             "results/paper_comparison.csv",

@@ -56,20 +56,61 @@ def _counts(large: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.nansum(large, axis=0), np.isfinite(large).sum(axis=0)
 
 
+def logistic_replicates(discharges, length: float, split: float, replicates: int, seed: int):
+    """(widths, large [pile, w], c, a, pile-bootstrap replicates of (c, a) that found a transition)."""
+    widths, _, s = height_matrix(discharges, length, "avalanche_size")
+    large = np.where(np.isfinite(s), s >= split, np.nan)
+    centre, scale = fit_logistic(widths, *_counts(large))
+    reps = [
+        fit_logistic(widths, *_counts(large[pick])) for pick in length_picks(large.shape[0], replicates, seed, length)
+    ]
+    reps = np.array([r for r in reps if math.isfinite(r[0])]).reshape(-1, 2)
+    return widths, large, centre, scale, reps
+
+
+#: the thresholds of the bands of w1 and w2 (docs/reproduction.md, the referee's table): "appears"
+#: and "gone" read from 0.5 % to 20 %
+BAND_THRESHOLDS = (0.005, 0.05, 0.2)
+
+
+def boundary_bands(
+    discharges,
+    length: float,
+    split: float,
+    replicates: int = 200,
+    confidence: float = 0.95,
+    seed: int = 0,
+    thresholds=BAND_THRESHOLDS,
+) -> dict:
+    """w1 and w2 as bands: at each threshold t, w1(t) (P_large = t) and w2(t) (P_small = t) with
+    their pile-bootstrap intervals; the band of w1 runs from the lower bound of w1 at the smallest t
+    to the upper bound at the largest, that of w2 from the lower bound of w2 at the largest t to the
+    upper bound at the smallest."""
+    _, large, centre, scale, reps = logistic_replicates(discharges, length, split, replicates, seed)
+    alpha = 0.5 * (1.0 - confidence)
+    out = {"centre": centre, "scale": scale, "replicates": len(reps), "piles": int(large.shape[0]), "at": {}}
+    for t in thresholds:
+        values = crossings(centre, scale, t) if math.isfinite(centre) else (math.nan, math.nan)
+        entry = {}
+        for k, name in enumerate(("w1", "w2")):
+            r = np.array([crossings(c, a, t)[k] for c, a in reps]) if len(reps) else np.array([])
+            lo, hi = np.quantile(r, [alpha, 1 - alpha]) if r.size >= 20 else (math.nan, math.nan)
+            entry[name] = (float(values[k]), float(lo), float(hi))
+        out["at"][t] = entry
+    small, big = min(thresholds), max(thresholds)
+    out["w1_band"] = (out["at"][small]["w1"][1], out["at"][big]["w1"][2])
+    out["w2_band"] = (out["at"][big]["w2"][1], out["at"][small]["w2"][2])
+    return out
+
+
 def smooth_boundaries(
     discharges, length: float, split: float, probes=(), replicates: int = 200, confidence: float = 0.95, seed: int = 0
 ) -> dict:
     """w1, w2 with pile-bootstrap intervals at one L, P_large at each of ``probes`` with its interval,
     the local grid spacing at each boundary, and w1, w2 from the first quarter and half of the piles."""
-    widths, _, s = height_matrix(discharges, length, "avalanche_size")
-    large = np.where(np.isfinite(s), s >= split, np.nan)
+    widths, large, centre, scale, reps = logistic_replicates(discharges, length, split, replicates, seed)
     alpha = 0.5 * (1.0 - confidence)
-    centre, scale = fit_logistic(widths, *_counts(large))
     w1, w2 = crossings(centre, scale) if math.isfinite(centre) else (math.nan, math.nan)
-    reps = []
-    for pick in length_picks(large.shape[0], replicates, seed, length):
-        reps.append(fit_logistic(widths, *_counts(large[pick])))
-    reps = np.array([r for r in reps if math.isfinite(r[0])])
     out = {"w1": w1, "w2": w2, "centre": centre, "scale": scale, "replicates": len(reps)}
     for name, k in (("w1", 0), ("w2", 1)):
         values = np.array([crossings(c, a)[k] for c, a in reps]) if len(reps) else np.array([])

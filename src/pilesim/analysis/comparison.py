@@ -1,190 +1,210 @@
-"""The paper, side by side: every number it reports against pilesim's, with a verdict.
+"""The paper, claim by claim: every claim it makes judged once, where it makes it, against its numbers
+as printed (docs/reproduction.md, "The referee's table: the rules, claim by claim").
 
-The paper's values live in ``pilesim/data/paper_values.yaml`` (with the citation and how each
-"+-" is read); this module only measures and compares.  Each row has the paper's value and error,
-pilesim's value with its interval and sample size, the difference in units of the combined error
-z = (pilesim - paper) / sqrt(se_pilesim^2 + se_paper^2), and a verdict:
-
-- ``agrees`` (|z| <= the two-sided quantile of the confidence, 1.96 at 95 %), ``differs`` otherwise;
-- for a trend the paper states (a sign): ``agrees`` when pilesim's interval of the trend lies on the
-  paper's side of zero, ``differs`` when it lies on the other side, ``inconclusive`` when it
-  contains zero;
-- for "<h>/L tends to a step": its drop width extrapolated to L -> inf (:func:`step_row`), which
-  can answer ``inconclusive`` (not shown) as well as ``agrees`` and ``differs``;
-- ``not run at this configuration`` when the study has no data for it (a size not run, too few
-  sizes for a trend, no extrapolation);
-- ``not judged: fewer than 5 piles`` for a value measured over too few piles for its standard error
-  to mean anything (:data:`MIN_PILES`): the value and its interval are shown, no verdict.
+The claims, their words and the paper's values live in ``pilesim/data/paper_values.yaml``; this module
+assembles the rows (:mod:`.claims` for w_c and <h>/L, :mod:`.avalanche_claims` for F(s) and the
+avalanches, N_L and its spread here), counts the verdicts by claim and writes the table.  A claim
+tested at several sizes or widths has one row per part and one verdict (:func:`verdicts.claim_verdict`);
+N_L is the calibration's target and is never counted as a prediction; rows marked ``information``
+stand beside a prediction and are never counted.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-from scipy.stats import norm
+from scipy.stats import chi2, norm
 
-from .boundaries import THRESHOLD, smooth_boundaries
-from .statements import statement_rows, tail_rows
+from . import avalanche_claims, claims
 from .verdicts import (
     AGREES,
+    CALIBRATED,
     DIFFERS,
     INCONCLUSIVE,
+    INFORMATION,
     MIN_PILES,
     NOT_JUDGED,
     NOT_RUN,
-    paper_row,
+    PREDICTION,
+    claim_row,
+    claim_verdict,
     paper_se,
+    z_verdict,
 )
 
-__all__ = ["AGREES", "DIFFERS", "INCONCLUSIVE", "MIN_PILES", "NOT_JUDGED", "NOT_RUN", "paper_se"]
+__all__ = ["AGREES", "DIFFERS", "INCONCLUSIVE", "MIN_PILES", "NOT_JUDGED", "NOT_RUN", "StudyResults", "paper_se"]
+
+
+@dataclass(frozen=True)
+class StudyResults:
+    """What the comparison reads of one finished study: the banks (N per pile), every discharge, the
+    sigma_h peaks with their bootstrap replicates and linear extrapolation, the regime split s* per L,
+    and the joint fit of the collapse probability (its quantity table and its summary)."""
+
+    banks: pd.DataFrame
+    discharges: pd.DataFrame
+    peaks: pd.DataFrame = field(default_factory=pd.DataFrame)
+    peak_replicates: pd.DataFrame = field(default_factory=pd.DataFrame)
+    critical: dict = field(default_factory=dict)
+    boundaries: pd.DataFrame = field(default_factory=pd.DataFrame)
+    joint: pd.DataFrame = field(default_factory=pd.DataFrame)
+    joint_summary: dict = field(default_factory=dict)
+
+
+def _claims(paper: dict) -> dict:
+    return {c["name"]: c for c in paper["claims"]}
 
 
 def grains_rows(paper: dict, banks: pd.DataFrame, confidence: float) -> list[dict]:
-    zq = norm.ppf(0.5 + 0.5 * confidence)
+    """N_L per size against the paper's printed mean: z with the error of its mean (spread/sqrt(samples))
+    and the rounding of its last digit; the calibration's target."""
+    claim = _claims(paper)["grains_per_pile"]
     rows = []
     for entry in paper["grains_per_pile"]:
         length = float(entry["L"])
-        g = banks[banks["L"] == length]["N"].to_numpy(float)
-        if g.size == 0:
-            rows.append(paper_row("N", length, entry, np.nan, np.nan, np.nan, np.nan, 0, "this L is not run"))
+        n = banks.loc[banks["L"] == length, "N"].to_numpy(float)
+        error = paper_se(entry)
+        common = {"paper": entry["value"], "paper_error": error, "paper_reads": entry["printed"]}
+        if n.size == 0:
+            rows.append(claim_row(claim, "N_L", length, **common, note="this L is not run"))
             continue
-        mean = float(g.mean())
-        sd = float(g.std(ddof=1)) if g.size > 1 else np.nan
-        se = sd / math.sqrt(g.size) if g.size > 1 else np.inf
-        spread_z = (mean - float(entry["value"])) / math.hypot(sd, float(entry["error"]))
-        note = (
-            f"pile-to-pile spread: pilesim {sd:.1f}, paper {float(entry['error']):g}; "
-            f"the difference is {spread_z:+.2f} combined spreads"
-        )
+        mean = float(n.mean())
+        se = float(n.std(ddof=1)) / math.sqrt(n.size) if n.size >= MIN_PILES else math.nan
+        z, verdict = z_verdict(mean, se, float(entry["value"]), error, confidence)
+        zq = norm.ppf(0.5 + 0.5 * confidence)
         rows.append(
-            paper_row(
-                "N",
+            claim_row(
+                claim,
+                "N_L",
                 length,
-                entry,
-                mean,
-                mean - zq * se,
-                mean + zq * se,
-                se,
-                g.size,
-                note,
-                confidence=confidence,
-                min_samples=MIN_PILES,
+                **common,
+                value=mean,
+                lo=mean - zq * se,
+                hi=mean + zq * se,
+                se=se,
+                samples=n.size,
+                z=z,
+                verdict=verdict,
+                note=f"the paper's error: {float(entry['error']):g}/√{int(entry['samples'])} ⊕ rounding "
+                f"{float(entry['step']):g}/√12",
             )
         )
     return rows
 
 
-def boundary_rows(
-    paper: dict, boundaries: pd.DataFrame, discharges: pd.DataFrame, confidence: float, replicates: int, seed: int
-) -> list[dict]:
-    """w1 and w2 from the logistic fit of the share of large avalanches (:mod:`pilesim.analysis.boundaries`),
-    with their pile-bootstrap intervals and, in the note, the same fit on a quarter and a half of the
-    piles and the local grid spacing; then P_large at the paper's w1 and P_small at its w2 against the
-    threshold that defines them."""
-    rows, probes, fits = [], [], {}
-    for entry in paper["regime_boundaries"]:
-        name, length = entry["name"], float(entry["L"])
-        b = boundaries[boundaries["L"] == length]
-        quantity = f"{name}: {entry['what']}"
-        if b.empty:
-            rows.append(paper_row(quantity, length, entry, np.nan, np.nan, np.nan, np.nan, 0, "this L is not run"))
+def spread_p(sd: float, n: int, sigma_lo: float, sigma_hi: float) -> tuple[float, float]:
+    """The largest two-sided p of (n - 1) s^2 / sigma^2 against chi2_{n-1} over sigma in
+    [sigma_lo, sigma_hi], and the sigma that gives it (p is largest where the statistic is chi2's
+    median, so the best sigma is that one clipped to the interval)."""
+    dof = n - 1
+    best = sd * math.sqrt(dof / chi2.median(dof))
+    sigma = min(max(best, sigma_lo), sigma_hi)
+    x = dof * sd * sd / (sigma * sigma)
+    return float(min(1.0, 2.0 * min(chi2.cdf(x, dof), chi2.sf(x, dof)))), sigma
+
+
+def spread_rows(paper: dict, banks: pd.DataFrame, confidence: float) -> list[dict]:
+    """The spread of N_L per size against the paper's "+-" read as the pile-to-pile spread, sigma in the
+    rounding interval of the printed "+-": agrees when the chi2 test of the sample variance gives
+    p >= 1 - confidence for some such sigma, differs otherwise."""
+    claim = _claims(paper)["grains_spread"]
+    rows = []
+    for entry in paper["grains_per_pile"]:
+        length, err, step = float(entry["L"]), float(entry["error"]), float(entry["step"])
+        sigma_lo, sigma_hi = err - 0.5 * step, err + 0.5 * step
+        common = {"paper": err, "paper_reads": f"{entry['printed']}: σ in [{sigma_lo:g}, {sigma_hi:g}]"}
+        n = banks.loc[banks["L"] == length, "N"].to_numpy(float)
+        if n.size == 0:
+            rows.append(claim_row(claim, "sd of N_L", length, **common, note="this L is not run"))
             continue
-        b = b.iloc[0]
-        if length not in fits:  # one fit (and its bootstrap) per L serves w1, w2 and both probes there
-            probe_widths = [float(e["value"]) for e in paper["regime_boundaries"] if float(e["L"]) == length]
-            fits[length] = smooth_boundaries(
-                discharges, length, float(b["split"]), probe_widths, replicates, confidence, seed
-            )
-        fit = fits[length]
-        value, piles = fit[name], int(b["piles"])
-        if not np.isfinite(value):
-            note = "no transition of the share of large avalanches on the widths run"
-            rows.append(
-                paper_row(quantity, length, entry, np.nan, np.nan, np.nan, np.nan, piles, note, verdict=NOT_RUN)
-            )
+        if n.size < MIN_PILES:
+            rows.append(claim_row(claim, "sd of N_L", length, **common, samples=n.size, verdict=NOT_JUDGED))
             continue
-        where = f"P_large = {THRESHOLD:g}" if name == "w1" else f"P_small = {THRESHOLD:g}"
-        note = (
-            f"where {where} on the logistic fit; {fit['quarter_piles']} piles: {fit[name + '_quarter']:.2f}, "
-            f"{fit['half_piles']}: {fit[name + '_half']:.2f}, all: {value:.2f}; local grid spacing "
-            f"{fit[name + '_spacing']:g}; s* = {b['split']:g}"
-        )
-        row = paper_row(
-            quantity,
-            length,
-            entry,
-            value,
-            fit[f"{name}_lo"],
-            fit[f"{name}_hi"],
-            fit[f"{name}_se"],
-            piles,
-            note,
-            confidence=confidence,
-            min_samples=MIN_PILES,
-        )
-        rows.append(row)
-        p, lo, hi = fit[f"p_large_at_{float(entry['value']):g}"]
-        share, what = (p, "P_large") if name == "w1" else (1.0 - p, "P_small")
-        lo, hi = (lo, hi) if name == "w1" else (1.0 - hi, 1.0 - lo)
-        probe = {"value": THRESHOLD, "error": 0.0, "error_kind": "standard_error"}
-        probes.append(
-            paper_row(
-                f"{what} at the paper's {name} = {float(entry['value']):g}: {THRESHOLD:.0%} defines {name}",
+        sd, dof = float(n.std(ddof=1)), n.size - 1
+        alpha = 1.0 - confidence
+        lo = sd * math.sqrt(dof / chi2.ppf(1.0 - 0.5 * alpha, dof))
+        hi = sd * math.sqrt(dof / chi2.ppf(0.5 * alpha, dof))
+        p, sigma = spread_p(sd, n.size, sigma_lo, sigma_hi)
+        rows.append(
+            claim_row(
+                claim,
+                "sd of N_L",
                 length,
-                probe,
-                share,
-                lo,
-                hi,
-                (hi - lo) / (2 * norm.ppf(0.5 + 0.5 * confidence)),
-                piles,
-                "on the logistic fit",
-                confidence=confidence,
-                min_samples=MIN_PILES,
+                **common,
+                value=sd,
+                lo=lo,
+                hi=hi,
+                samples=n.size,
+                verdict=AGREES if p >= alpha else DIFFERS,
+                note=f"χ² of the sample variance on {dof} dof: p = {p:.2g} at σ = {sigma:.3g}",
             )
         )
-    return rows + probes
+    return rows
 
 
-def critical_row(paper: dict, critical: dict, peaks: pd.DataFrame, confidence: float) -> dict:
-    entry = paper["critical_width_infinity"]
-    quantity = "w_c(inf): linear extrapolation of w_c(L) in 1/L"
-    used = [f"{L:g}" for L in critical.get("lengths_used", [])]
-    flagged = peaks[~peaks["ok"]] if "ok" in peaks else peaks.iloc[0:0]
-    note = f"from L = {', '.join(used)}" if used else "fewer than two sizes with a w_c"
-    if len(flagged):
-        note += "; left out: " + "; ".join(f"L = {r['L']:g} ({r['flag'] or 'no fit'})" for _, r in flagged.iterrows())
-    if not critical.get("ok"):
-        return paper_row(quantity, np.nan, entry, np.nan, np.nan, np.nan, np.nan, 0, note, verdict=NOT_RUN)
-    zq = norm.ppf(0.5 + 0.5 * confidence)
-    lo, hi = float(critical["w_c_inf_lo"]), float(critical["w_c_inf_hi"])
-    se = (hi - lo) / (2 * zq)
-    return paper_row(
-        quantity, np.nan, entry, float(critical["w_c_inf"]), lo, hi, se, len(used), note, confidence=confidence
-    )
-
-
-# ---------------------------------------------------------------------- the qualitative statements
 def paper_comparison(
-    paper: dict,
-    banks: pd.DataFrame,
-    discharges: pd.DataFrame,
-    heights: pd.DataFrame,
-    sigma_reps: pd.DataFrame,
-    peaks: pd.DataFrame,
-    critical: dict,
-    boundaries: pd.DataFrame,
-    replicates: int = 1000,
-    confidence: float = 0.95,
-    seed: int = 0,
+    paper: dict, study: StudyResults, replicates: int = 1000, confidence: float = 0.95, seed: int = 0
 ) -> pd.DataFrame:
-    rows = grains_rows(paper, banks, confidence)
-    rows += boundary_rows(paper, boundaries, discharges, confidence, replicates, seed)
-    rows.append(critical_row(paper, critical, peaks, confidence))
-    rows += statement_rows(paper, discharges, heights, sigma_reps, critical, replicates, confidence, seed)
-    rows += tail_rows(paper, discharges)
+    """Every claim's rows, in the order of the paper's ``claims``."""
+    c = _claims(paper)
+    d = study.discharges
+    rows = grains_rows(paper, study.banks, confidence) + spread_rows(paper, study.banks, confidence)
+    rows += avalanche_claims.exponential_rows(c["exponential_below_w1"], d)
+    bands = {}
+    for entry in paper["regime_boundaries"]:
+        length = float(entry["L"])
+        b = study.boundaries[study.boundaries["L"] == length] if len(study.boundaries) else study.boundaries
+        split = float(b["split"].iloc[0]) if len(b) else math.nan
+        if length not in bands and math.isfinite(split) and (d["L"] == length).any():
+            bands[length] = avalanche_claims.boundary_bands(d, length, split, replicates, confidence, seed)
+        rows.append(
+            avalanche_claims.band_row(
+                c[entry["name"]], entry, d, split, replicates, confidence, seed, bands=bands.get(length)
+            )
+        )
+    rows.append(avalanche_claims.coexistence_row(c["coexistence"], d, confidence))
+    rows.append(claims.step_row(c["step"], study.joint, study.joint_summary))
+    rows.append(claims.peak_moves_right_row(c["peak_moves_right"], study.peaks, study.peak_replicates, confidence))
+    rows += claims.grows_rows(c["critical_width_grows"], study.joint, study.joint_summary)
+    rows.append(claims.finite_row(c["finite_limit"], study.joint_summary))
+    rows += claims.infinity_rows(
+        c["critical_width_infinity"],
+        paper["critical_width_infinity"],
+        study.joint,
+        study.joint_summary,
+        study.critical,
+        confidence,
+    )
+    rows += avalanche_claims.no_soc_rows(c["no_soc"], d, replicates, confidence, seed)
     return pd.DataFrame(rows)
+
+
+def tally(table: pd.DataFrame) -> pd.DataFrame:
+    """One row per claim: its role and its one verdict over its counted parts (the predictions' rows,
+    or the calibrated rows), in the table's order."""
+    out = []
+    for name, g in table.groupby("claim", sort=False):
+        role = CALIBRATED if (g["role"] == CALIBRATED).any() else PREDICTION
+        parts = g[g["role"] == role]["verdict"]
+        out.append({"claim": name, "title": g["title"].iloc[0], "role": role, "verdict": claim_verdict(parts)})
+    return pd.DataFrame(out)
+
+
+def tally_line(table: pd.DataFrame) -> str:
+    """The README's count: the predictions by verdict, and how the calibrated N_L came out."""
+    t = tally(table)
+    pred = t[t["role"] == PREDICTION]["verdict"].value_counts()
+    order = [AGREES, DIFFERS, INCONCLUSIVE, NOT_RUN]
+    counts = ", ".join(f"{pred[k]} {k}" for k in order if k in pred)
+    n = table[(table["role"] == CALIBRATED) & (table["verdict"] != NOT_RUN)]
+    within = int((n["verdict"] == AGREES).sum())
+    return (
+        f"{int(pred.sum())} predictions: {counts}. N_L is calibrated (not a prediction): "
+        f"{within} of {len(n)} sizes within the paper's printed value."
+    )
 
 
 def number_cell(x, fmt="{:.3g}") -> str:
@@ -192,34 +212,47 @@ def number_cell(x, fmt="{:.3g}") -> str:
     return "" if x is None or (isinstance(x, float) and not np.isfinite(x)) else fmt.format(x)
 
 
+def _value_cell(r) -> str:
+    if not np.isfinite(r["pilesim"]):
+        return "—"
+    interval = (
+        f" [{number_cell(r['pilesim_lo'])}, {number_cell(r['pilesim_hi'])}]"
+        if np.isfinite(r["pilesim_lo"]) and np.isfinite(r["pilesim_hi"])
+        else ""
+    )
+    return f"{number_cell(r['pilesim'], '{:.4g}')}{interval}"
+
+
 def comparison_markdown(table: pd.DataFrame, paper: dict, confidence: float) -> str:
-    head = [
+    """The table by claim (each claim's verdict on its first row, its parts after), the tally, and
+    the claims in the paper's words."""
+    verdicts = tally(table).set_index("claim")
+    numbers = {name: k + 1 for k, name in enumerate(verdicts.index)}
+    lines = [
         f"Reference: {paper['citation'].strip()}",
         "",
-        f"pilesim: mean or fitted value with its {100 * confidence:.0f} % interval; z: difference in units of the"
-        " combined standard error (for a trend: pilesim's over its bootstrap error; the paper column is the sign"
-        " it states).",
+        f"One verdict per claim (**bold**; counted unless calibrated), then its parts. pilesim: value with its "
+        f"{100 * confidence:.0f} % interval; the paper's values carry the rounding of their last printed digit.",
         "",
-        "| quantity | L | paper | pilesim [interval] | n | z | verdict | note |",
-        "|---|---|---|---|---|---|---|---|",
+        "| # | claim (section) | verdict | L | what is measured | paper | pilesim [interval] | n | z | part | note |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    lines = []
+    seen = set()
     for _, r in table.iterrows():
-        paper_cell = (
-            r.get("paper_reads") or (("+" if r["paper"] > 0 else "−") + " (trend)")
-            if r["paper_error_kind"] == ""
-            else f"{number_cell(r['paper'])} ± {number_cell(r['paper_error'])} ({r['paper_error_kind']})"
+        first = r["claim"] not in seen
+        seen.add(r["claim"])
+        v = verdicts.loc[r["claim"]]
+        head = (
+            f"{numbers[r['claim']]} | {r['title']} ({r['section']}) | **{v['verdict']}**"
+            + (" (calibrated)" if v["role"] == CALIBRATED else "")
+            if first
+            else " | | "
         )
-        interval = (
-            f" [{number_cell(r['pilesim_lo'])}, {number_cell(r['pilesim_hi'])}]"
-            if np.isfinite(r["pilesim_lo"]) and np.isfinite(r["pilesim_hi"])
-            else ""
-        )
-        value = "—" if not np.isfinite(r["pilesim"]) else f"{number_cell(r['pilesim'], '{:.4g}')}{interval}"
+        part = r["verdict"] + (" (information)" if r["role"] == INFORMATION else "")
         lines.append(
-            f"| {r['quantity']} | {number_cell(r['L'], '{:g}')} | {paper_cell} | {value} | {int(r['samples'])} | "
-            f"{number_cell(r['z'], '{:+.2f}')} | {r['verdict']} | {r['note']} |"
+            f"| {head} | {number_cell(r['L'], '{:g}')} | {r['quantity']} | {r['paper_reads']} | {_value_cell(r)} "
+            f"| {int(r['samples'])} | {number_cell(r['z'], '{:+.2f}')} | {part} | {r['note']} |"
         )
-    counts = table["verdict"].value_counts()
-    tail = ["", "Verdicts: " + ", ".join(f"{v} {k}" for k, v in counts.items()) + "."]
-    return "\n".join(head + lines + tail) + "\n"
+    lines += ["", tally_line(table), "", "The claims in the paper's words:", ""]
+    lines += [f"{numbers[c['name']]}. {c['section']}: “{c['words']}”" for c in paper["claims"] if c["name"] in numbers]
+    return "\n".join(lines) + "\n"

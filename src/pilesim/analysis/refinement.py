@@ -18,12 +18,14 @@ from .statistics import height_matrix
 
 
 def width_grid(widths: dict[str, float]) -> list[float]:
-    """min, min + step, ..., max (max included when on the grid)."""
+    """min, min + step, ..., max (max included when on the grid), and any ``anchors``, in order."""
     lo, hi, step = float(widths["min"]), float(widths["max"]), float(widths["step"])
     if step <= 0 or hi < lo:
         raise ValueError("widths: need step > 0 and max >= min")
     count = int(math.floor((hi - lo) / step + 1e-9)) + 1
-    return [round(lo + i * step, 6) for i in range(count)]
+    grid = [round(lo + i * step, 6) for i in range(count)]
+    extra = [round(float(x), 6) for x in widths.get("anchors") or () if not any(abs(x - g) < 1e-6 for g in grid)]
+    return sorted(grid + extra)
 
 
 def check_refinement(coarse_step: float, step: float, half_width: float) -> None:

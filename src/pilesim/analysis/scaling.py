@@ -155,15 +155,27 @@ def derived_se(quantity, theta: np.ndarray, cov: np.ndarray) -> np.ndarray:
     return np.sqrt(np.maximum(np.einsum("bmp,bpq,bmq->bm", jac, cov, jac), 0.0))
 
 
-def quantities(form: str):
+def critical_width_slope(form: str, phi: np.ndarray, length) -> np.ndarray:
+    """d w_c / dL of a form at each of ``length`` (B, len(length)), by central difference (relative
+    step 1e-5: far below any curvature of the forms, far above rounding)."""
+    x = np.asarray(length, float)
+    h = 1e-5 * x
+    return (critical_width(form, phi, x + h) - critical_width(form, phi, x - h)) / (2.0 * h)
+
+
+def quantities(form: str, slopes_at=()):
     """The reported quantities of a form as a function of theta (B, p) -> (B, m), and their names:
-    w_inf (finite forms), theta, and w_c at the prediction lengths."""
+    w_inf (finite forms), theta, w_c at the prediction lengths, and d w_c/dL at each of
+    ``slopes_at`` (the sizes run: "w_c grows with L" is read there)."""
     q = len(FORMS[form][0])
     names = (["w_inf"] if FORMS[form][1] else []) + ["theta"] + [f"w_c_{int(x)}" for x in PREDICTION_LENGTHS]
+    names += [f"dw_c_dL_{x:g}" for x in slopes_at]
 
     def values(theta):
         cols = [theta[:, :1]] if FORMS[form][1] else []
         cols += [theta[:, -1:], critical_width(form, theta[:, :q], PREDICTION_LENGTHS)]
+        if len(slopes_at):
+            cols.append(critical_width_slope(form, theta[:, :q], slopes_at))
         return np.concatenate(cols, axis=1)
 
     return values, names
@@ -216,7 +228,7 @@ def form_rows(
 ) -> list[dict]:
     """One row per reported quantity of a fitted form: estimate, robust se, studentised bootstrap
     interval, and (for w_inf and theta) the pile-adjusted profile interval."""
-    values, names = quantities(form)
+    values, names = quantities(form, c.lengths)
     est = values(f.theta)[0]
     se = derived_se(values, f.theta, f.robust_cov[None])[0]
     if replicates:
@@ -276,6 +288,18 @@ def comparison(fitted: dict[str, JointFit]) -> dict:
     return out
 
 
+#: the AIC rule of docs/model.md ("What finite means here"): the gap best finite minus best unbounded
+FINITE, UNBOUNDED, UNDECIDED = "finite", "without limit", "not decided by these sizes"
+
+
+def finite_limit(aic_gap: float) -> str:
+    """What the forms say of w_c(L -> inf): finite when the best form with a finite limit has an AIC
+    at least 2 below the best without one, without limit for the reverse, otherwise undecided."""
+    if not math.isfinite(aic_gap):
+        return UNDECIDED
+    return FINITE if aic_gap <= -2.0 else UNBOUNDED if aic_gap >= 2.0 else UNDECIDED
+
+
 def joint_estimate(
     discharges: pd.DataFrame,
     sizes: pd.DataFrame,
@@ -292,6 +316,7 @@ def joint_estimate(
     used = sizes[sizes["located"]].sort_values("L")
     summary = {"link": link, "lengths": [float(x) for x in used["L"]], "reference_length": L0}
     summary["left_out"] = {str(float(r.L)): r.why_not for r in sizes[~sizes["located"]].itertuples()}
+    summary["discharges"] = int(discharges["L"].isin(summary["lengths"]).sum())
     if len(used) < 3:
         summary["why_not"] = f"{len(used)} size(s) located a transition; the joint fit needs 3"
         return pd.DataFrame(columns=["form", "quantity", "estimate"]), summary

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from ..config import chunk_size_for, pile_chunks, piles_for, width_grid
+from ..config import chunk_size_for, pile_chunks, piles_for, width_grid, widths_at_length
 from .calibration import Calibration
 
 
@@ -18,14 +18,15 @@ def width_phases(config: dict, cal: Calibration, length: float) -> tuple[list[fl
     standing for the coarse maximum); none without a refinement."""
     from ..analysis.refinement import refined_widths
 
-    grid = width_grid(config["widths"])
-    refine = config["widths"].get("refine")
+    widths = widths_at_length(config["widths"], length)
+    grid = width_grid(widths)
+    refine = widths.get("refine")
     if not refine or not cal.peak_widths:
         return grid, []
     nearest = min(cal.peak_widths, key=lambda x: abs(x - length))
     top = min(grid, key=lambda w: abs(w - cal.peak_widths[nearest]))
     marker = [1.0 if w == top else 0.0 for w in grid]
-    lo, hi = float(config["widths"]["min"]), float(config["widths"]["max"])
+    lo, hi = float(widths["min"]), float(widths["max"])
     _, added = refined_widths(grid, marker, lo, hi, float(refine["step"]), float(refine["half_width"]))
     return grid, sorted(added)
 

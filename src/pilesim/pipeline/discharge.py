@@ -51,10 +51,12 @@ def refine_widths(coarse: dict[str, Sequence[str]], widths: dict, outs: Sequence
     widths added inside its peak window, from sigma_h(w) on the coarse grid (``widths``: the
     configuration's, with its ``refine``); one JSON record of the choice per L."""
     from ..analysis import refinement
+    from ..config import widths_at_length
 
     refine = widths.get("refine") or {"step": None, "half_width": None}  # None: the coarse grid only
     for (length, tables), out in zip(coarse.items(), outs, strict=True):
-        w, sigma, top, added = refinement.refine_grid(read_tables(tables), float(length), widths)
+        at = widths_at_length(widths, float(length))
+        w, sigma, top, added = refinement.refine_grid(read_tables(tables), float(length), at)
         log.info("L = %s: coarse sigma_h/L largest at w = %s; %d widths added: %s", length, top, len(added), added)
         write_json(
             {

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from ..analysis import fits, statistics
+from ..analysis import fits, scaling, statistics
 from ..io import (
     read_csv_tables,
     read_json,
@@ -237,7 +237,7 @@ def _joint_lines(joint: dict, quantities: pd.DataFrame) -> list[str]:
         th = _interval(theta["estimate"], theta["lo"], theta["hi"]) if theta is not None else ""
         out.append(f"| {FORM_NAMES[form]} | {limit} | {th} | {v['aic'] - best:.1f} |")
     gap = joint["aic_finite_minus_unbounded"]
-    verdict = "finite" if gap <= -2 else ("without limit" if gap >= 2 else "not decided by these sizes")
+    verdict = scaling.finite_limit(gap)
     out += [
         "",
         f"w_c(L → ∞) by the AIC rule of docs/model.md: {verdict} (best finite minus best unbounded: {gap:.1f}).",
