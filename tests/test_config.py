@@ -89,14 +89,15 @@ def test_a_size_may_discharge_only_part_of_the_grid():
     assert width_grid(widths_at_length(widths, 175))[0] == 3.0  # a key spelt as text
     assert width_grid(widths_at_length(widths, 125.0)) == width_grid(widths)  # a size not listed: the grid
     assert "per_length" not in widths_at_length(widths, 125.0)
-    config = _config(lengths=[10, 20], piles={10: 2, 20: 2}, widths=dict(widths, per_length={20: {"min": 2, "max": 4}}))
+    # like piles, an entry for a size not run is not used: a scenario of fewer sizes inherits the study's
+    per_length = {20: {"min": 2, "max": 4}, 500: {"min": 3, "max": 11}}
+    config = _config(lengths=[10, 20], piles={10: 2, 20: 2}, widths=dict(widths, per_length=per_length))
     check_config(config)
 
 
 @pytest.mark.parametrize(
     "per_length, message",
     [
-        ({30: {"min": 2.0, "max": 4.0}}, "not one of lengths"),
         ({20: {"min": 2.25, "max": 4.0}}, "not on the grid"),
         ({20: {"min": 2.0, "max": 4.0, "anchors": [5.5]}}, "anchors': 5.5 is not on the grid"),
         ({20: {"min": 4.0, "max": 2.0}}, "min <= max"),
@@ -358,7 +359,17 @@ def test_figs_1_and_2_show_the_papers_size_when_it_is_run_else_the_largest():
 
 @pytest.mark.parametrize(
     "name",
-    ["config.yaml", "test.yaml", "midsize.yaml", "paper.yaml", "refined.yaml", "paper_uniform.yaml", "precision.yaml"],
+    [
+        "config.yaml",
+        "test.yaml",
+        "midsize.yaml",
+        "paper.yaml",
+        "refined.yaml",
+        "paper_uniform.yaml",
+        "precision.yaml",
+        "large.yaml",
+        "large_cluster.yaml",
+    ],
 )
 def test_every_shipped_configuration_is_valid(name):
     # as Snakemake reads them: the file updates the default configuration key by key

@@ -572,3 +572,29 @@ def test_a_real_partial_rerun_equals_a_clean_run_of_the_final_configuration(proj
     assert [str(f) for f in sorted(files) if (clean / f).read_bytes() != (work / f).read_bytes()] == []
     again = snakemake(work, "--cores", "2", "--configfile", final)
     assert "Nothing to be done" in again.stdout + again.stderr
+
+
+@pytest.mark.parametrize("name, profile", [("large.yaml", None), ("large_cluster.yaml", "slurm")])
+def test_the_larger_sizes_discharge_only_their_own_widths(tmp_path, name, profile):
+    """config/large.yaml and, through profiles/slurm, config/large_cluster.yaml: each size's coarse
+    discharges are its chunks times its own widths (widths.per_length), nothing else."""
+    from pilesim.config import length_chunks, width_grid, widths_at_length
+
+    copy_workflow(tmp_path)
+    shutil.copytree(REPO / "profiles", tmp_path / "profiles")
+    from snakemake.utils import update_config
+
+    cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    update_config(cfg, yaml.safe_load((REPO / "config" / name).read_text()))  # as Snakemake merges them
+    args = ["-n", "--configfile", f"config/{name}", "--cores", "1"]
+    if profile:
+        args = ["--workflow-profile", f"profiles/{profile}", *args]
+    out = snakemake(tmp_path, *args).stdout
+    jobs = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", out.split("Job stats:")[-1], re.M)}
+    expected = sum(
+        len(length_chunks(cfg, L)) * len(width_grid(widths_at_length(cfg["widths"], L))) for L in cfg["lengths"]
+    )
+    assert jobs["discharge_chunk"] == expected
+    assert jobs["deposit_chunk"] == sum(len(length_chunks(cfg, L)) for L in cfg["lengths"])
+    if name == "large_cluster.yaml":
+        assert 500 in cfg["lengths"] and len(width_grid(widths_at_length(cfg["widths"], 500))) == 33

@@ -96,17 +96,15 @@ def check_widths(config: dict[str, Any], limits: Limits) -> None:
 
 
 def check_widths_per_length(config: dict[str, Any], lo: float, step: float) -> None:
-    """widths.per_length: each entry a size of ``lengths``, its min and max on the grid's own points
-    (min + k step), so that every size's widths share the grid's names and refinement."""
-    lengths = [float(x) for x in config["lengths"]]
+    """widths.per_length: each entry keyed by a length, its min, max and anchors on the grid's own
+    points (min + k step), so that every size's widths share the grid's names and refinement. Like
+    ``piles``, an entry for a size not run is not used (a scenario of fewer sizes inherits the study's)."""
     for key, entry in (config["widths"].get("per_length") or {}).items():
         where = f"widths.per_length.{key}"
         try:
-            length = float(key)
+            float(key)
         except ValueError:
             raise ValueError(f"config key '{where}': a length L, got {key!r}") from None
-        if not any(math.isclose(length, x, abs_tol=1e-9) for x in lengths):
-            raise ValueError(f"config key '{where}': L = {length:g} is not one of lengths {lengths}")
         bounds = [finite_number(f"{where}.{k}", entry[k]) for k in ("min", "max")]
         if not 0 <= bounds[0] <= bounds[1]:
             raise ValueError(f"config key '{where}': need 0 <= min <= max, got {entry!r}")
