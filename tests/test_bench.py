@@ -54,3 +54,23 @@ def test_the_time_split_of_a_clog_and_of_a_drain():
     left = open_["grains"] - open_["avalanche_size"] - open_["side_losses"]
     assert open_["avalanche_size"] > 0 and left < open_["grains_per_step"] < open_["grains"]
     assert open_["flow_steps"] + open_["settling_steps"] == open_["steps"] and open_["flow_steps"] > 0
+
+
+def test_the_large_n_benchmark_reports_each_size_against_the_first():
+    """``--large-n`` on two small sizes: one row per L, the grains growing with L, every cost per
+    grain-step and per grain finite and positive, the first row's ratios exactly 1 and the second's
+    the quotient of the two rows."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "pilesim.bench", "--large-n", "15", "25"], capture_output=True, text=True, timeout=600
+    )
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    first, second = out["rows"]
+    assert (first["L"], second["L"]) == (15.0, 25.0) and second["grains"] > first["grains"] > 0
+    for r in (first, second):
+        for key in ("ns_per_grain_step", "forces_ns_per_grain", "rebuild_ns_per_grain", "peak_memory_bytes_per_grain"):
+            assert 0 < r[key] < float("inf")
+        assert 0 <= r["check_share"] < 1 and r["grains_per_step"] <= r["grains"]
+    assert set(first["ratio_to_first"].values()) == {1.0}
+    ratio = second["ratio_to_first"]["ns_per_grain_step"]
+    assert ratio == second["ns_per_grain_step"] / first["ns_per_grain_step"]

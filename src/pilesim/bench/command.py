@@ -38,6 +38,14 @@ def parser() -> argparse.ArgumentParser:
         action="store_true",
         help="where a discharge's time goes (flow, settling, checks) for --lengths x --widths",
     )
+    ap.add_argument(
+        "--large-n",
+        type=float,
+        nargs="*",
+        metavar="L",
+        help="the engine at large N: one pile per L (default 75 250 500) deposited and discharged near w_c, "
+        "cost per grain-step and memory as ratios to the first L",
+    )
     ap.add_argument("--lengths", type=float, nargs="+", default=[25, 50, 75, 100, 125])
     ap.add_argument("--widths", type=float, nargs="+", default=[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0])
     ap.add_argument("--piles", type=int, default=1, help="with --discharge-split or --workload: piles per L")
@@ -107,6 +115,12 @@ def scene_benchmark(args: argparse.Namespace) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
+    if args.large_n is not None:
+        from .large_n import large_n
+
+        json.dump(large_n(args.large_n or (75.0, 250.0, 500.0)), sys.stdout)
+        sys.stdout.write("\n")
+        return 0
     if args.skins:
         json.dump(skin_costs(args.lengths, args.skins, args.widths, args.piles, args.runs), sys.stdout)
         sys.stdout.write("\n")

@@ -1,0 +1,125 @@
+"""The engine at large N: what a grain-step costs as the pile grows past the paper's sizes.
+
+At each L one pile of the default study's protocol is deposited (seed 2010, pile 0) and discharged
+at a width near the joint fit's w_c(L), the bench scene's kind of run. Reported per L: the grains,
+the discharge's cost per grain-step (wall over the steps times the grains each step moved), the
+share of its wall in equilibrium checks, neighbour rebuilds per step, the force and neighbour
+kernels' cost per grain on the final state, the cost per grain of writing the pile, the peak memory
+of depositing and discharging it (NumPy's allocations, which hold every array of the state) and the
+bank bytes per grain; each as a ratio to the first L. A stage whose cost grows faster than the grain
+count shows as a ratio per grain that grows with L.
+
+``python -m pilesim.bench large-n [--lengths 75 250 500]`` prints the JSON.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import tempfile
+import time
+import tracemalloc
+
+from ..io import fixture_path, read_pile, write_pile
+from ..params import Params
+from .scene import _forces_args, _rebuild_args, _repeat_forces, _repeat_rebuild, cpu_model, timed_run
+from .studies import grains_per_step
+
+#: near the joint fit's w_c(L) of the default study of 0.7.0 (form (i): 3.83 at L = 75, 4.51 at 250,
+#: 4.66 at 500), on the 0.25 grid
+WIDTHS = {75.0: 4.0, 125.0: 4.25, 250.0: 4.5, 500.0: 4.75}
+#: the default study's protocol (config/config.yaml): the tensile force clipped, d uniform in 1 +- 0.0866
+STUDY = {"clip_tensile": True, "diameter_min": 0.9134, "diameter_max": 1.0866}
+
+
+def _kernel_costs(sim, reps: int = 20) -> tuple[float, float]:
+    """(forces, neighbour rebuild) seconds per call on the state ``sim`` holds."""
+    _repeat_forces(1, *_forces_args(sim))
+    _repeat_rebuild(1, *_rebuild_args(sim))
+    t0 = time.perf_counter()
+    _repeat_forces(reps, *_forces_args(sim))
+    forces = (time.perf_counter() - t0) / reps
+    t0 = time.perf_counter()
+    _repeat_rebuild(reps, *_rebuild_args(sim))
+    return forces, (time.perf_counter() - t0) / reps
+
+
+def one_size(length: float, w: float, seed: int = 2010) -> dict:
+    """Deposit and discharge one pile at L; its costs and memory."""
+    from ..deposition import deposit
+    from ..discharge import discharge
+    from ..equilibrium import equilibrium_figures
+
+    params = Params(**STUDY)
+    tracemalloc.start()
+    t0 = time.perf_counter()
+    pile = deposit(float(length), seed, params, pile_id=0)
+    deposit_s = time.perf_counter() - t0
+    checks, last = [], {}
+
+    def record(sim, floor):
+        t = time.perf_counter()
+        equilibrium_figures(sim)
+        checks.append((sim.steps_done, sim.n, time.perf_counter() - t))
+        last["sim"] = sim
+
+    t0 = time.perf_counter()
+    result = discharge(pile, float(w), params, on_check=record)
+    discharge_s = time.perf_counter() - t0
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    sim = last["sim"]
+    forces_s, rebuild_s = _kernel_costs(sim)
+    moved = grains_per_step([c[0] for c in checks], [c[1] for c in checks])
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "pile.parquet")
+        t0 = time.perf_counter()
+        write_pile(pile, path)
+        write_s = time.perf_counter() - t0
+        bank_bytes = os.path.getsize(path)
+    check_s = statistics.median(c[2] for c in checks[1:]) * (len(checks) - 1) if len(checks) > 1 else 0.0
+    return {
+        "L": float(length),
+        "w": float(w),
+        "grains": int(pile.n),
+        "deposit_s": deposit_s,
+        "deposit_s_per_grain": deposit_s / pile.n,
+        "discharge_steps": int(result.steps),
+        "grains_per_step": moved,
+        "discharge_s": discharge_s,
+        "ns_per_grain_step": 1e9 * discharge_s / (result.steps * moved),
+        "check_share": check_s / discharge_s,
+        "rebuilds_per_1000_steps": 1000.0 * sim.rebuilds / max(result.steps, 1),
+        "forces_ns_per_grain": 1e9 * forces_s / sim.n,
+        "rebuild_ns_per_grain": 1e9 * rebuild_s / sim.n,
+        "write_us_per_grain": 1e6 * write_s / pile.n,
+        "bank_bytes_per_grain": bank_bytes / pile.n,
+        "peak_memory_MB": peak / 2**20,
+        "peak_memory_bytes_per_grain": peak / pile.n,
+        "avalanche_size": int(result.avalanche_size),
+    }
+
+
+RATIOS = (
+    "ns_per_grain_step",
+    "deposit_s_per_grain",
+    "rebuilds_per_1000_steps",
+    "forces_ns_per_grain",
+    "rebuild_ns_per_grain",
+    "write_us_per_grain",
+    "peak_memory_bytes_per_grain",
+)
+
+
+def large_n(lengths=(75.0, 250.0, 500.0), widths=None, seed: int = 2010) -> dict:
+    """One pile per L (:func:`one_size`), each row with its ratios to the first L's."""
+    from ..deposition import deposit
+    from ..discharge import discharge
+
+    widths = {**WIDTHS, **(widths or {})}
+    timed_run(read_pile(fixture_path()), Params(dt=1e-3), 10)  # compile first: the kernels, the rain,
+    discharge(deposit(10.0, seed, Params(**STUDY), pile_id=0), 4.0)  # the relaxation and a discharge
+    rows = [one_size(float(length), widths.get(float(length), 4.5), seed) for length in lengths]
+    for r in rows:
+        r["ratio_to_first"] = {k: r[k] / rows[0][k] if rows[0][k] else float("nan") for k in RATIOS}
+    return {"benchmark": "large_n", "rows": rows, "cpu": cpu_model(), "cpus": os.cpu_count()}
