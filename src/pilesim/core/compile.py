@@ -18,8 +18,12 @@ of :mod:`pilesim` (the workflow sets it from the configuration key ``numerics``)
     way (LLVM keeps a strict floating-point program's results whatever instructions it selects), so
     the bits are the portable ones -- which the tests check on every machine they run on, for the
     bench scene and for every file of a small study -- with the host's vector units: faster than
-    ``portable`` (docs/performance.md#numerics).  What ``portable``
-    adds is that guarantee by construction: one instruction set for every CPU.
+    ``portable`` (docs/performance.md#numerics).  Why no wider target can change a bit is checked
+    on the compiled kernels themselves (tests/test_numerics.py): no floating-point instruction
+    carries a fast-math flag, the only floating-point intrinsics are exact ones (fabs, sqrt,
+    floor), no libm function is called, and the machine code holds no fused multiply-add and no
+    approximate reciprocal, so every instruction LLVM may select computes the IEEE operation the
+    source writes.  What ``portable`` adds is one instruction set for every CPU.
 
 ``fast``
     The host's CPU, and ``fastmath={"contract"}``: LLVM fuses a multiplication and the addition it
