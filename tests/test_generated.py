@@ -17,6 +17,7 @@ def make_run(root):
         d.mkdir(parents=True)
     (res / "summary.md").write_text("| L | piles | N |\n|---|---|---|\n| 25 | 3 | 40 |\n")
     (res / "paper_comparison.md").write_text("| quantity | paper |\n|---|---|\n| N | 30 |\n")
+    _comparison(40.0, 4.9, "agrees").to_csv(res / "paper_comparison.csv", index=False)
     (res / "beyond" / "findings.md").write_text("# Beyond\n\n## w_c\n\n| study | w_c |\n")
     write_json({"kernel_hash": "x", "numerics": "portable"}, res / "kernels.json")
     for length, n in ((25, [40, 44, 48]), (50, [200, 210])):
@@ -82,7 +83,12 @@ def test_every_block_is_rewritten_with_one_provenance_line(tmp_path, capsys):
         "pilesim 9.9 at commit abc1234; Test CPU (testcpu by LLVM's name), 2 cores, Python 3.11.7; "
         "numerics portable; 1 min 50 s from the first job to the last; 1970-01-01."
     )
-    assert "| 25 | 3 | 40 |" in block and "| N | 30 |" in block
+    # the README shows one row per claim and the tally; every part stays in results/paper_comparison.md
+    assert "| 25 | 3 | 40 |" in block and "| N | 30 |" not in block
+    assert "| 1 | N_L, the grains per pile (Sec. III) | **differs** (calibrated) | 25 | N_L | (3 ± 1) × 10 " in block
+    assert "| 2 | w_c(∞) = 5.0 ± 0.1 (Sec. III, Fig. 5) | **agrees** |  | w_∞ of the joint fit | (5.0 ± 0.1)d " in block
+    assert "| 4.9 [4.6, 5.2] | -0.50 |" in block and "1 predictions: 1 agrees." in block
+    assert "`results/paper_comparison.md`" in block
     assert (repo / "docs" / "img" / "fig5.png").read_bytes() == b"fig5.png"
     bank = block_of((repo / "docs" / "reproduction.md").read_text(), BANK)
     assert bank.splitlines()[0] == line
@@ -115,6 +121,7 @@ def _comparison(value_n, value_wc, verdict_wc):
         {
             "claim": ["grains_per_pile", "critical_width_infinity"],
             "title": ["N_L, the grains per pile", "w_c(∞) = 5.0 ± 0.1"],
+            "section": ["Sec. III", "Sec. III, Fig. 5"],
             "role": ["calibrated", "prediction"],
             "quantity": ["N_L", "w_∞ of the joint fit"],
             "L": [25.0, float("nan")],
@@ -123,6 +130,7 @@ def _comparison(value_n, value_wc, verdict_wc):
             "pilesim_lo": [value_n - 2, value_wc - 0.3],
             "pilesim_hi": [value_n + 2, value_wc + 0.3],
             "verdict": ["differs", verdict_wc],
+            "z": [3.0, -0.5],
         }
     )
 

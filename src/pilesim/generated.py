@@ -344,8 +344,13 @@ def write_blocks(run: Run, repo: Path, commit: str | None = None) -> list[str]:
     written = write_settings_tables(repo)
     readme = repo / "README.md"
     summary = (run.results / "summary.md").read_text()
-    comparison = (run.results / "paper_comparison.md").read_text()
-    text = replace_block(readme.read_text(), RESULTS, [line, summary, "The paper, side by side:", comparison])
+    import pandas as pd
+
+    from .analysis.comparison import claims_markdown
+
+    comparison = claims_markdown(pd.read_csv(run.results / "paper_comparison.csv"), paper_values())
+    whole = "Every part of each claim, its note and the paper's words: `results/paper_comparison.md`."
+    text = replace_block(readme.read_text(), RESULTS, [line, summary, "The paper, claim by claim:", comparison, whole])
     write_text(text, readme)
     written.append(str(readme))
     img = repo / "docs" / "img"
@@ -362,8 +367,6 @@ def write_blocks(run: Run, repo: Path, commit: str | None = None) -> list[str]:
     if performance.exists() and history.exists():
         write_text(replace_block(performance.read_text(), PERFORMANCE, [performance_table(history)]), performance)
         written.append(str(performance))
-    import pandas as pd
-
     from .analysis.side_by_side import side_by_side_markdown
 
     literal = run.results.parent / "scenarios" / "literal" / "results"

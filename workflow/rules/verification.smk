@@ -18,6 +18,7 @@ include: "verification/figures.smk"
 include: "verification/pile_count.smk"
 include: "verification/critical_width_scatter.smk"
 include: "verification/critical_width_batches.smk"
+include: "verification/collapse_batches.smk"
 include: "verification/refinement.smk"
 include: "verification/sleep_bound.smk"
 
@@ -36,6 +37,7 @@ rule verification:
         rules.verification_rain_stop.output,
         rules.verification_critical_width_scatter.output,
         rules.verification_critical_width_batches.output,
+        rules.verification_collapse_batches.output,
         rules.verification_sleep_bound.output,
         expand(
             "results/verification/dt_{stage}_verdict.csv",

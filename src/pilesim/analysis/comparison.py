@@ -256,3 +256,25 @@ def comparison_markdown(table: pd.DataFrame, paper: dict, confidence: float) -> 
     lines += ["", tally_line(table), "", "The claims in the paper's words:", ""]
     lines += [f"{numbers[c['name']]}. {c['section']}: “{c['words']}”" for c in paper["claims"] if c["name"] in numbers]
     return "\n".join(lines) + "\n"
+
+
+def claims_markdown(table: pd.DataFrame, paper: dict) -> str:
+    """The README's view of the table: one row per claim with its verdict and its first part's numbers,
+    and the tally; every part, its note and the paper's words are in the whole table
+    (:func:`comparison_markdown`, ``results/paper_comparison.md``)."""
+    verdicts = tally(table).set_index("claim")
+    lines = [
+        f"Reference: {paper['citation'].strip()}",
+        "",
+        "| # | claim (section) | verdict | L | what is measured | paper | pilesim [interval] | z |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for k, (name, g) in enumerate(table.groupby("claim", sort=False)):
+        r, v = g.iloc[0], verdicts.loc[name]
+        verdict = f"**{v['verdict']}**" + (" (calibrated)" if v["role"] == CALIBRATED else "")
+        lines.append(
+            f"| {k + 1} | {r['title']} ({r['section']}) | {verdict} | {number_cell(r['L'], '{:g}')} | {r['quantity']}"
+            f"{' (and more parts)' if len(g) > 1 else ''} | {r['paper_reads']} | {_value_cell(r)} "
+            f"| {number_cell(r['z'], '{:+.2f}')} |"
+        )
+    return "\n".join([*lines, "", tally_line(table)]) + "\n"

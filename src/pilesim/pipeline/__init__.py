@@ -13,6 +13,7 @@ from .movies import movie
 from .report import config_used
 from .statistics import cdf, critical_width, heights, peaks, regimes, summary, widening_note
 from .verification import (
+    verification_collapse_batches,
     verification_critical_width_batches,
     verification_critical_width_scatter,
     verification_critical_width_scatter_bank,
@@ -69,6 +70,7 @@ __all__ = [
     "fig5",
     "verification_work_precision",
     "verification_critical_width_scatter_bank",
+    "verification_collapse_batches",
     "verification_critical_width_batches",
     "verification_critical_width_scatter",
     "verification_statistical_accuracy",

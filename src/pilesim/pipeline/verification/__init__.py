@@ -2,6 +2,7 @@
 the time steps and the rain's stop rule in :mod:`.time_step`, the others in :mod:`.studies`."""
 
 from .studies import (
+    verification_collapse_batches,
     verification_critical_width_batches,
     verification_critical_width_scatter,
     verification_critical_width_scatter_bank,
@@ -30,6 +31,7 @@ from .time_step import (
 )
 
 __all__ = [
+    "verification_collapse_batches",
     "verification_critical_width_batches",
     "verification_critical_width_scatter",
     "verification_critical_width_scatter_bank",

@@ -108,6 +108,31 @@ def verification_critical_width_batches(
         verification_table(f"critical_width_batches{name}", table, out_path)
 
 
+def verification_collapse_batches(
+    discharges: Sequence[str],
+    sizes: str,
+    joint_summary: str,
+    batches: int,
+    replicates: int,
+    seed: int,
+    confidence: float,
+    out: str,
+    summary_out: str,
+) -> None:
+    """The study's bank in ``batches`` disjoint batches of consecutive piles per L: each batch's
+    w_half(L) by the collapse stage's link (``joint_summary``: its collapse_joint.json), and their
+    scatter against the errors their intervals and the whole bank's (``sizes``) claim, with no
+    widening (:mod:`pilesim.verification.collapse_batches`)."""
+    from ...io import read_json
+    from ...verification.collapse_batches import batch_study
+
+    link = read_json(joint_summary)["link"]
+    whole = read_csv_tables([sizes], "why_not")
+    table, summary = batch_study(read_tables(discharges), whole, link, batches, replicates, seed, confidence)
+    verification_table("collapse_batches", table, out)
+    verification_table("collapse_batches_summary", summary, summary_out)
+
+
 def verification_statistical_accuracy(settings: dict, seed: int, out: str) -> None:
     """The observables against the numerical knobs and the piles; ``settings``: its own (of_study)."""
     from ...verification import statistical_accuracy
