@@ -9,7 +9,13 @@ of depositing and discharging it (NumPy's allocations, which hold every array of
 bank bytes per grain; each as a ratio to the first L. A stage whose cost grows faster than the grain
 count shows as a ratio per grain that grows with L.
 
-``python -m pilesim.bench large-n [--lengths 75 250 500]`` prints the JSON.
+A size whose rain from y = L, under the default protocol, presses a contact past
+``Params.max_overlap`` (a :class:`~pilesim.errors.StabilityError`: at L = 500 the first layers
+strike at sqrt(2 g L) = 31.6) says so in its row (``default_rain_error``) and is measured on a pile
+rained from the largest release height that deposited in the same run: the engine's cost at that N,
+not a pile of the default protocol.
+
+``python -m pilesim.bench --large-n [L ...]`` prints the JSON.
 """
 
 from __future__ import annotations
@@ -20,6 +26,8 @@ import tempfile
 import time
 import tracemalloc
 
+from ..deposition import DepositionProtocol
+from ..errors import StabilityError
 from ..io import fixture_path, read_pile, write_pile
 from ..params import Params
 from .scene import _forces_args, _rebuild_args, _repeat_forces, _repeat_rebuild, cpu_model, timed_run
@@ -27,7 +35,7 @@ from .studies import grains_per_step
 
 #: near the joint fit's w_c(L) of the default study of 0.7.0 (form (i): 3.83 at L = 75, 4.51 at 250,
 #: 4.66 at 500), on the 0.25 grid
-WIDTHS = {75.0: 4.0, 125.0: 4.25, 250.0: 4.5, 500.0: 4.75}
+WIDTHS = {75.0: 4.0, 125.0: 4.25, 175.0: 4.5, 250.0: 4.5, 500.0: 4.75}
 #: the default study's protocol (config/config.yaml): the tensile force clipped, d uniform in 1 +- 0.0866
 STUDY = {"clip_tensile": True, "diameter_min": 0.9134, "diameter_max": 1.0866}
 
@@ -44,8 +52,9 @@ def _kernel_costs(sim, reps: int = 20) -> tuple[float, float]:
     return forces, (time.perf_counter() - t0) / reps
 
 
-def one_size(length: float, w: float, seed: int = 2010) -> dict:
-    """Deposit and discharge one pile at L; its costs and memory."""
+def one_size(length: float, w: float, seed: int = 2010, release_height: float | None = None) -> dict:
+    """Deposit and discharge one pile at L (rained from ``release_height``, None: L); its costs and
+    memory."""
     from ..deposition import deposit
     from ..discharge import discharge
     from ..equilibrium import equilibrium_figures
@@ -53,7 +62,12 @@ def one_size(length: float, w: float, seed: int = 2010) -> dict:
     params = Params(**STUDY)
     tracemalloc.start()
     t0 = time.perf_counter()
-    pile = deposit(float(length), seed, params, pile_id=0)
+    protocol = DepositionProtocol(release_height=release_height)
+    try:
+        pile = deposit(float(length), seed, params, protocol, pile_id=0)
+    except StabilityError:
+        tracemalloc.stop()
+        raise
     deposit_s = time.perf_counter() - t0
     checks, last = [], {}
 
@@ -97,6 +111,8 @@ def one_size(length: float, w: float, seed: int = 2010) -> dict:
         "peak_memory_MB": peak / 2**20,
         "peak_memory_bytes_per_grain": peak / pile.n,
         "avalanche_size": int(result.avalanche_size),
+        "release_height": float(length if release_height is None else release_height),
+        "deposit_peak_overlap": float(pile.meta["peak_overlap"]),
     }
 
 
@@ -119,7 +135,17 @@ def large_n(lengths=(75.0, 250.0, 500.0), widths=None, seed: int = 2010) -> dict
     widths = {**WIDTHS, **(widths or {})}
     timed_run(read_pile(fixture_path()), Params(dt=1e-3), 10)  # compile first: the kernels, the rain,
     discharge(deposit(10.0, seed, Params(**STUDY), pile_id=0), 4.0)  # the relaxation and a discharge
-    rows = [one_size(float(length), widths.get(float(length), 4.5), seed) for length in lengths]
+    rows, highest = [], None
+    for length in lengths:
+        w = widths.get(float(length), 4.5)
+        try:
+            rows.append(one_size(float(length), w, seed))
+            highest = float(length)
+        except StabilityError as exc:  # the default rain at this L: measured from a lower release
+            if highest is None:
+                raise
+            row = one_size(float(length), w, seed, release_height=highest)
+            rows.append(row | {"default_rain_error": str(exc)})
     for r in rows:
         r["ratio_to_first"] = {k: r[k] / rows[0][k] if rows[0][k] else float("nan") for k in RATIOS}
     return {"benchmark": "large_n", "rows": rows, "cpu": cpu_model(), "cpus": os.cpu_count()}
