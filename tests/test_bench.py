@@ -4,8 +4,6 @@ import json
 import subprocess
 import sys
 
-import pytest
-
 
 def test_the_api_workload_runs_the_public_api_and_reports_its_size():
     proc = subprocess.run(
@@ -79,24 +77,29 @@ def test_the_large_n_benchmark_reports_each_size_against_the_first():
 
 
 def test_a_size_whose_default_rain_is_unstable_is_named_and_measured_from_a_lower_release(monkeypatch):
-    """A StabilityError of the default rain at one L (forced here at L = 25) is reported in that
-    size's row, and the size is measured on a pile rained from the largest release height that
-    deposited before it; the first size has no lower release and its error propagates."""
+    """A StabilityError of the default rain at one L is reported in that size's row, and the size is
+    measured on a pile rained from min(125, L) instead; a size whose second rain stops too is named
+    with both errors and holds no costs (forced here with release heights at L = 25)."""
     from pilesim import deposition
     from pilesim.bench import large_n as bench
     from pilesim.errors import StabilityError
 
     real = deposition.deposit
+    refused = {"default": {25.0}, "any": set()}
 
     def deposit(length, seed, params=None, protocol=None, *, pile_id=0):
-        if length == 25.0 and (protocol is None or protocol.release_height is None):
-            raise StabilityError("scene 'deposit L=25' unstable: grain 1 overlaps grain 2 by 0.31")
+        default = protocol is None or protocol.release_height is None
+        if length in refused["any"] or (default and length in refused["default"]):
+            raise StabilityError(f"scene 'deposit L={length:g}' unstable: grain 1 overlaps grain 2 by 0.31")
         return real(length, seed, params, protocol, pile_id=pile_id)
 
     monkeypatch.setattr(deposition, "deposit", deposit)
     first, second = bench.large_n((15.0, 25.0))["rows"]
     assert "default_rain_error" not in first and first["release_height"] == 15.0
-    assert second["release_height"] == 15.0 and "overlaps grain 2 by 0.31" in second["default_rain_error"]
+    assert second["release_height"] == 25.0 and "overlaps grain 2 by 0.31" in second["default_rain_error"]
     assert second["grains"] > first["grains"] and 0 < second["deposit_peak_overlap"] < 0.29
-    with pytest.raises(StabilityError):
-        bench.large_n((25.0,))
+    assert second["ratio_to_first"]["ns_per_grain_step"] == second["ns_per_grain_step"] / first["ns_per_grain_step"]
+    refused["any"] = {25.0}
+    first, second = bench.large_n((15.0, 25.0))["rows"]
+    assert "L=25" in second["default_rain_error"] and "L=25" in second["fallback_rain_error"]
+    assert "grains" not in second and "ratio_to_first" not in second

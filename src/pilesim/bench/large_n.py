@@ -10,10 +10,11 @@ bank bytes per grain; each as a ratio to the first L. A stage whose cost grows f
 count shows as a ratio per grain that grows with L.
 
 A size whose rain from y = L, under the default protocol, presses a contact past
-``Params.max_overlap`` (a :class:`~pilesim.errors.StabilityError`: at L = 500 the first layers
+``Params.max_overlap`` (a :class:`~pilesim.errors.StabilityError`; at L = 500 the first layers
 strike at sqrt(2 g L) = 31.6) says so in its row (``default_rain_error``) and is measured on a pile
-rained from the largest release height that deposited in the same run: the engine's cost at that N,
-not a pile of the default protocol.
+rained from y = 125, the paper's largest size, where the overlap limit was measured: the engine's
+cost at that N, not a pile of the default protocol. If that rain stops too, the row says so and
+holds no costs.
 
 ``python -m pilesim.bench --large-n [L ...]`` prints the JSON.
 """
@@ -36,6 +37,8 @@ from .studies import grains_per_step
 #: near the joint fit's w_c(L) of the default study of 0.7.0 (form (i): 3.83 at L = 75, 4.51 at 250,
 #: 4.66 at 500), on the 0.25 grid
 WIDTHS = {75.0: 4.0, 125.0: 4.25, 175.0: 4.5, 250.0: 4.5, 500.0: 4.75}
+#: the release height of a size whose default rain stops on the overlap limit: the paper's largest L
+FALLBACK_RELEASE = 125.0
 #: the default study's protocol (config/config.yaml): the tensile force clipped, d uniform in 1 +- 0.0866
 STUDY = {"clip_tensile": True, "diameter_min": 0.9134, "diameter_max": 1.0866}
 
@@ -135,17 +138,20 @@ def large_n(lengths=(75.0, 250.0, 500.0), widths=None, seed: int = 2010) -> dict
     widths = {**WIDTHS, **(widths or {})}
     timed_run(read_pile(fixture_path()), Params(dt=1e-3), 10)  # compile first: the kernels, the rain,
     discharge(deposit(10.0, seed, Params(**STUDY), pile_id=0), 4.0)  # the relaxation and a discharge
-    rows, highest = [], None
+    rows = []
     for length in lengths:
         w = widths.get(float(length), 4.5)
         try:
             rows.append(one_size(float(length), w, seed))
-            highest = float(length)
         except StabilityError as exc:  # the default rain at this L: measured from a lower release
-            if highest is None:
-                raise
-            row = one_size(float(length), w, seed, release_height=highest)
-            rows.append(row | {"default_rain_error": str(exc)})
+            row = {"L": float(length), "w": float(w), "default_rain_error": str(exc)}
+            try:
+                row = one_size(float(length), w, seed, release_height=min(FALLBACK_RELEASE, float(length))) | row
+            except StabilityError as again:
+                row["fallback_rain_error"] = str(again)
+            rows.append(row)
+    first = rows[0]
     for r in rows:
-        r["ratio_to_first"] = {k: r[k] / rows[0][k] if rows[0][k] else float("nan") for k in RATIOS}
+        if "grains" in r and "grains" in first:
+            r["ratio_to_first"] = {k: r[k] / first[k] if first[k] else float("nan") for k in RATIOS}
     return {"benchmark": "large_n", "rows": rows, "cpu": cpu_model(), "cpus": os.cpu_count()}
