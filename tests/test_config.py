@@ -368,7 +368,6 @@ def test_figs_1_and_2_show_the_papers_size_when_it_is_run_else_the_largest():
         "paper_uniform.yaml",
         "precision.yaml",
         "large.yaml",
-        "large_cluster.yaml",
     ],
 )
 def test_every_shipped_configuration_is_valid(name):

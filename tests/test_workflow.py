@@ -574,10 +574,10 @@ def test_a_real_partial_rerun_equals_a_clean_run_of_the_final_configuration(proj
     assert "Nothing to be done" in again.stdout + again.stderr
 
 
-@pytest.mark.parametrize("name, profile", [("large.yaml", None), ("large_cluster.yaml", "slurm")])
+@pytest.mark.parametrize("name, profile", [("large.yaml", None), ("large.yaml", "slurm")])
 def test_the_larger_sizes_discharge_only_their_own_widths(tmp_path, name, profile):
-    """config/large.yaml and, through profiles/slurm, config/large_cluster.yaml: each size's coarse
-    discharges are its chunks times its own widths (widths.per_length), nothing else."""
+    """config/large.yaml, locally and through profiles/slurm: each size's coarse discharges are its
+    chunks times its own widths (widths.per_length), nothing else."""
     from pilesim.config import length_chunks, width_grid, widths_at_length
 
     copy_workflow(tmp_path)
@@ -596,5 +596,4 @@ def test_the_larger_sizes_discharge_only_their_own_widths(tmp_path, name, profil
     )
     assert jobs["discharge_chunk"] == expected
     assert jobs["deposit_chunk"] == sum(len(length_chunks(cfg, L)) for L in cfg["lengths"])
-    if name == "large_cluster.yaml":
-        assert 500 in cfg["lengths"] and len(width_grid(widths_at_length(cfg["widths"], 500))) == 33
+    assert cfg["lengths"] == [125, 175] and len(width_grid(widths_at_length(cfg["widths"], 175))) == 17
