@@ -95,7 +95,7 @@ def test_every_block_is_rewritten_with_one_provenance_line(tmp_path, capsys):
     assert "| 25 | 3 | 44.0 ± 4.0 | 1 000 ± 0 | 0.5 ± 0.0 s |" in bank and "| 50 | 2 | 205.0 ± 7.1 |" in bank
     beyond = block_of((repo / "docs" / "beyond.md").read_text(), BEYOND)
     assert "### w_c" in beyond and "# Beyond" not in beyond
-    assert "; 0 min 50 s for `snakemake beyond` after the default study; " in beyond.splitlines()[0]
+    assert "; 0 min 50 s for the scenarios run after the default study; " in beyond.splitlines()[0]
     # each measure at its most recent row of the history; one never measured says so
     perf = block_of((repo / "docs" / "performance.md").read_text(), PERFORMANCE)
     row = next(r for r in perf.splitlines() if "LAMMPS" in r)

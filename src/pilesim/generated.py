@@ -193,7 +193,7 @@ def provenance(run: Run, commit: str, beyond: bool = False) -> str:
     done = max((p.stat().st_mtime for p in outputs if p.exists()), default=float("inf"))
     if beyond:
         folders = [run.benchmarks, *sorted(run.results.parent.glob("scenarios/*/benchmarks"))]
-        span, what = wall_span(folders, since=done), "for `snakemake beyond` after the default study"
+        span, what = wall_span(folders, since=done), "for the scenarios run after the default study"
     else:
         span, what = wall_span(run.benchmarks, done), "from the first job to the last"
     wall, date = (minutes(span[0]), f"{span[1]:%Y-%m-%d}") if span else ("wall time not recorded", "undated")
