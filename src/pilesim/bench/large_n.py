@@ -31,7 +31,7 @@ from ..deposition import DepositionProtocol
 from ..errors import StabilityError
 from ..io import fixture_path, read_pile, write_pile
 from ..params import Params
-from .scene import _forces_args, _rebuild_args, _repeat_forces, _repeat_rebuild, cpu_model, timed_run
+from .scene import cpu_model, forces_args, rebuild_args, repeat_forces, repeat_rebuild, timed_run
 from .studies import grains_per_step
 
 #: near the joint fit's w_c(L) of the default study of 0.7.0 (form (i): 3.83 at L = 75, 4.51 at 250,
@@ -45,13 +45,13 @@ STUDY = {"clip_tensile": True, "diameter_min": 0.9134, "diameter_max": 1.0866}
 
 def _kernel_costs(sim, reps: int = 20) -> tuple[float, float]:
     """(forces, neighbour rebuild) seconds per call on the state ``sim`` holds."""
-    _repeat_forces(1, *_forces_args(sim))
-    _repeat_rebuild(1, *_rebuild_args(sim))
+    repeat_forces(1, *forces_args(sim))
+    repeat_rebuild(1, *rebuild_args(sim))
     t0 = time.perf_counter()
-    _repeat_forces(reps, *_forces_args(sim))
+    repeat_forces(reps, *forces_args(sim))
     forces = (time.perf_counter() - t0) / reps
     t0 = time.perf_counter()
-    _repeat_rebuild(reps, *_rebuild_args(sim))
+    repeat_rebuild(reps, *rebuild_args(sim))
     return forces, (time.perf_counter() - t0) / reps
 
 

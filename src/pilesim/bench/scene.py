@@ -62,22 +62,22 @@ def timed_run(pile: Pile, params: Params, steps: int, chunk: int = 1000) -> dict
 
 
 @njit(cache=True)
-def _repeat_forces(k, n, grains, verlet, boundary, law, run):
+def repeat_forces(k, n, grains, verlet, boundary, law, run):
     for _ in range(k):
         compute_forces(n, grains, verlet, boundary, law, 0.0, run)
 
 
 @njit(cache=True)
-def _repeat_rebuild(k, n, grains, verlet, gamma_coef):
+def repeat_rebuild(k, n, grains, verlet, gamma_coef):
     for _ in range(k):
         build_verlet_list(n, grains, verlet, gamma_coef)
 
 
-def _forces_args(sim):
+def forces_args(sim):
     return (sim.n, *sim.kernel_state)
 
 
-def _rebuild_args(sim):
+def rebuild_args(sim):
     grains, verlet, _, law, _ = sim.kernel_state
     return (sim.n, grains, verlet, law.gamma_coef)
 
@@ -88,18 +88,18 @@ def time_split(pile: Pile, params: Params, steps: int, total_wall: float, chunk:
     forces_s = 0.0
     rebuild_per_call = []
     done = 0
-    _repeat_forces(1, *_forces_args(sim))
-    _repeat_rebuild(1, *_rebuild_args(sim))
+    repeat_forces(1, *forces_args(sim))
+    repeat_rebuild(1, *rebuild_args(sim))
     while done < steps:
         k = min(chunk, steps - done)
         rebuilds_before = sim.rebuilds
         sim.step(k)
         done += k
         t0 = time.perf_counter()
-        _repeat_forces(reps, *_forces_args(sim))
+        repeat_forces(reps, *forces_args(sim))
         forces_s += (time.perf_counter() - t0) / reps * k
         t0 = time.perf_counter()
-        _repeat_rebuild(20, *_rebuild_args(sim))
+        repeat_rebuild(20, *rebuild_args(sim))
         rebuild_per_call.append(((time.perf_counter() - t0) / 20, sim.rebuilds - rebuilds_before))
     neighbours_s = sum(t * c for t, c in rebuild_per_call)
     integration_s = max(total_wall - forces_s - neighbours_s, 0.0)
