@@ -120,7 +120,7 @@ def test_pilesim_readme_rewrites_every_generated_block_from_the_run(project, tmp
     assert proc.returncode == 0, proc.stderr
     block = block_of((repo / "README.md").read_text(), RESULTS)
     assert block.startswith(f"pilesim {pilesim.__version__} at commit abc1234; ") and "numerics portable" in block
-    assert "from the first job to the last" in block and "The paper, side by side:" in block
+    assert "from the first job to the last" in block and "The paper, claim by claim:" in block
     assert (project / "results" / "summary.md").read_text().strip() in block
     for name in ("fig5.png", "fig4.png"):
         assert (repo / "docs" / "img" / name).read_bytes() == (project / "figures" / name).read_bytes()
