@@ -13,6 +13,8 @@ as its quantity table (``collapse_joint.csv``) and summary (``collapse_joint.jso
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 from scipy.stats import norm
@@ -67,18 +69,27 @@ def step_row(claim: dict, joint: pd.DataFrame, summary: dict) -> dict:
     quantity_name = "θ: the transition width δ(L) ∝ L^−θ"
     if q is None:
         return claim_row(claim, quantity_name, paper_reads="θ > 0", note=summary.get("why_not", "no joint fit"))
+    note = (
+        f"the best form with a finite limit ({form}); profile interval [{q['profile_lo']:.3g}, {q['profile_hi']:.3g}]"
+    )
+    return _above_zero_row(claim, quantity_name, q, summary, "θ > 0", note)
+
+
+def _above_zero_row(claim: dict, name: str, q, summary: dict, paper_reads: str, note: str, length=math.nan) -> dict:
+    """A joint-fit quantity ``q`` (its estimate, robust error and interval) judged by whether its
+    interval lies above 0."""
     return claim_row(
         claim,
-        quantity_name,
-        paper_reads="θ > 0",
+        name,
+        length,
+        paper_reads=paper_reads,
         value=q["estimate"],
         lo=q["lo"],
         hi=q["hi"],
         se=q["robust_se"],
         samples=_samples(summary),
         verdict=_judged(side_verdict(float(q["lo"]), float(q["hi"]), +1)),
-        note=f"the best form with a finite limit ({form}); profile interval [{q['profile_lo']:.3g}, "
-        f"{q['profile_hi']:.3g}]",
+        note=note,
     )
 
 
@@ -123,21 +134,8 @@ def grows_rows(claim: dict, joint: pd.DataFrame, summary: dict) -> list[dict]:
         q = quantity(joint, form, f"dw_c_dL_{length:g}")
         if q is None:
             continue
-        rows.append(
-            claim_row(
-                claim,
-                "d w_c/dL of the joint fit's best form",
-                length,
-                paper_reads="> 0",
-                value=q["estimate"],
-                lo=q["lo"],
-                hi=q["hi"],
-                se=q["robust_se"],
-                samples=_samples(summary),
-                verdict=_judged(side_verdict(float(q["lo"]), float(q["hi"]), +1)),
-                note=f"the best form ({form})",
-            )
-        )
+        name = "d w_c/dL of the joint fit's best form"
+        rows.append(_above_zero_row(claim, name, q, summary, "> 0", f"the best form ({form})", length))
     if not rows:
         rows.append(claim_row(claim, "d w_c/dL of the joint fit's best form", paper_reads="> 0", note="no joint fit"))
     return rows
